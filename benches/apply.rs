@@ -1,0 +1,3 @@
+//! Benchmarks of `apply` (not written yet).
+
+fn main() {}

@@ -1,0 +1,3 @@
+//! Benchmarks of `calib` (not written yet).
+
+fn main() {}

@@ -1,0 +1,3 @@
+//! Benchmarks of `drivers` (not written yet).
+
+fn main() {}

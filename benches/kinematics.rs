@@ -1,0 +1,3 @@
+//! Benchmarks of `kinematics` (not written yet).
+
+fn main() {}

@@ -1,0 +1,3 @@
+//! Benchmarks of `session` (not written yet).
+
+fn main() {}

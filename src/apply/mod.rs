@@ -1,0 +1,1 @@
+//! Put a correction to work: corrected paths and programs, frame export for every controller.

@@ -1,0 +1,1 @@
+//! The cell file: robot model, tool, driver and wiring of one robot cell.

@@ -1,0 +1,1 @@
+//! Controller links: one trait for reading joint snapshots and writing user frames.

@@ -1,0 +1,1 @@
+//! The robot model: URDF forward kinematics from the base link to the tool tip.

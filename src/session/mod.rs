@@ -1,0 +1,1 @@
+//! The teach workflow as a state machine, and its journal.

@@ -1,0 +1,1 @@
+//! The terminal UI: model / update / view over the teach session.
