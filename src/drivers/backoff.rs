@@ -1,0 +1,76 @@
+//! Reconnect with backoff: when a dropped link may be tried again.
+
+use std::time::{Duration, Instant};
+
+/// Exponential backoff between reconnect attempts (doubling from `initial` up to `max`).
+///
+/// A link keeps one; a request on a dropped link tries to reconnect only once the wait has
+/// passed, and otherwise fails at once, so that no call blocks longer than its timeout.
+#[derive(Debug, Clone)]
+pub struct Backoff {
+    initial: Duration,
+    max: Duration,
+    wait: Duration,
+    not_before: Option<Instant>,
+}
+
+impl Backoff {
+    /// A backoff starting at `initial` and doubling up to `max`.
+    pub fn new(initial: Duration, max: Duration) -> Self {
+        Self {
+            initial,
+            max,
+            wait: initial,
+            not_before: None,
+        }
+    }
+
+    /// Whether a reconnect may be tried now; if not, how long is left.
+    pub fn ready(&self) -> Result<(), Duration> {
+        match self.not_before {
+            Some(at) => {
+                let now = Instant::now();
+                if now >= at { Ok(()) } else { Err(at - now) }
+            }
+            None => Ok(()),
+        }
+    }
+
+    /// Records a failed attempt: the next one waits longer.
+    pub fn failed(&mut self) {
+        self.not_before = Some(Instant::now() + self.wait);
+        self.wait = (self.wait * 2).min(self.max);
+    }
+
+    /// Records a success: the next failure starts from the initial wait again.
+    pub fn succeeded(&mut self) {
+        self.wait = self.initial;
+        self.not_before = None;
+    }
+}
+
+impl Default for Backoff {
+    fn default() -> Self {
+        Self::new(Duration::from_millis(100), Duration::from_secs(5))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn doubles_up_to_max_and_resets() {
+        let mut b = Backoff::new(Duration::from_millis(10), Duration::from_millis(35));
+        assert!(b.ready().is_ok());
+        b.failed();
+        assert!(b.ready().is_err());
+        assert_eq!(b.wait, Duration::from_millis(20));
+        b.failed();
+        b.failed();
+        assert_eq!(b.wait, Duration::from_millis(35));
+        b.succeeded();
+        assert!(b.ready().is_ok());
+        assert_eq!(b.wait, Duration::from_millis(10));
+    }
+}

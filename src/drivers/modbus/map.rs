@@ -1,0 +1,518 @@
+//! The register map of a Modbus controller: where the joints and the user frame live, and how
+//! their numbers are encoded (i16, u16, i32, u32, f32, word order, scale, offset, UR layout).
+//!
+//! Shared by the Modbus TCP and RTU links, the test peers and the simulated controller, so that
+//! what a driver decodes is exactly what a peer encodes.
+
+use serde::{Deserialize, Serialize};
+
+use crate::drivers::{DriverError, FrameFormat, JointUnit};
+
+/// The most registers one Modbus read may ask for.
+pub const MAX_READ_REGISTERS: usize = 125;
+
+/// The register table a value lives in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Table {
+    /// Input registers (function 4): read-only.
+    Input,
+    /// Holding registers (function 3 to read, 16 to write).
+    #[default]
+    Holding,
+}
+
+/// The type of one number in the registers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ValueType {
+    /// Signed 16-bit integer, one register.
+    I16,
+    /// Unsigned 16-bit integer, one register.
+    U16,
+    /// Signed 32-bit integer, two registers.
+    I32,
+    /// Unsigned 32-bit integer, two registers.
+    U32,
+    /// IEEE 754 single precision, two registers.
+    F32,
+}
+
+/// The order of the two registers of a 32-bit value.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum WordOrder {
+    /// The high 16 bits in the first register (Modbus "big endian").
+    #[default]
+    HighFirst,
+    /// The low 16 bits in the first register ("word swapped").
+    LowFirst,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// How one number is written in registers: `value = raw · scale + offset`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Encoding {
+    /// The register type.
+    #[serde(rename = "type")]
+    pub value_type: ValueType,
+    /// The word order of 32-bit types.
+    #[serde(default)]
+    pub word_order: WordOrder,
+    /// The value of one raw step.
+    #[serde(default = "one")]
+    pub scale: f64,
+    /// The value at raw zero.
+    #[serde(default)]
+    pub offset: f64,
+}
+
+impl Encoding {
+    /// An encoding of `value_type` with scale 1, offset 0, high word first.
+    pub fn new(value_type: ValueType) -> Self {
+        Self {
+            value_type,
+            word_order: WordOrder::HighFirst,
+            scale: 1.0,
+            offset: 0.0,
+        }
+    }
+
+    /// The same encoding with another scale.
+    pub fn scaled(self, scale: f64) -> Self {
+        Self { scale, ..self }
+    }
+
+    /// Registers per value.
+    pub fn width(&self) -> usize {
+        match self.value_type {
+            ValueType::I16 | ValueType::U16 => 1,
+            _ => 2,
+        }
+    }
+
+    /// Checks scale and offset.
+    pub fn validate(&self, what: &str) -> Result<(), DriverError> {
+        if !(self.scale.is_finite() && self.scale != 0.0 && self.offset.is_finite()) {
+            return Err(DriverError::config(format!(
+                "{what}: scale must be finite and not 0, offset finite (scale {}, offset {})",
+                self.scale, self.offset
+            )));
+        }
+        Ok(())
+    }
+
+    fn join(&self, words: &[u16]) -> u32 {
+        let (high, low) = match self.word_order {
+            WordOrder::HighFirst => (words[0], words[1]),
+            WordOrder::LowFirst => (words[1], words[0]),
+        };
+        (u32::from(high) << 16) | u32::from(low)
+    }
+
+    fn split(&self, bits: u32) -> Vec<u16> {
+        let (high, low) = ((bits >> 16) as u16, bits as u16);
+        match self.word_order {
+            WordOrder::HighFirst => vec![high, low],
+            WordOrder::LowFirst => vec![low, high],
+        }
+    }
+
+    /// The raw number held in `words` (exactly [`Self::width`] of them).
+    pub fn raw(&self, words: &[u16]) -> f64 {
+        match self.value_type {
+            ValueType::I16 => f64::from(words[0] as i16),
+            ValueType::U16 => f64::from(words[0]),
+            ValueType::I32 => f64::from(self.join(words) as i32),
+            ValueType::U32 => f64::from(self.join(words)),
+            ValueType::F32 => f64::from(f32::from_bits(self.join(words))),
+        }
+    }
+
+    /// The value held in `words`: `raw · scale + offset`.
+    pub fn decode(&self, words: &[u16]) -> f64 {
+        self.raw(words) * self.scale + self.offset
+    }
+
+    /// The registers that hold `value` (rounded to the nearest raw step); `what` names it.
+    pub fn encode(&self, value: f64, what: &str) -> Result<Vec<u16>, DriverError> {
+        let raw = (value - self.offset) / self.scale;
+        if !raw.is_finite() || (self.value_type == ValueType::F32 && !(raw as f32).is_finite()) {
+            return Err(DriverError::NotFinite {
+                what: what.to_string(),
+                value,
+            });
+        }
+        let rounded = raw.round();
+        let range = |lo: f64, hi: f64| {
+            if rounded < lo || rounded > hi {
+                Err(DriverError::OutOfRange {
+                    joint: what.to_string(),
+                    value,
+                    limits: (lo * self.scale + self.offset, hi * self.scale + self.offset),
+                })
+            } else {
+                Ok(rounded)
+            }
+        };
+        Ok(match self.value_type {
+            ValueType::I16 => vec![range(f64::from(i16::MIN), f64::from(i16::MAX))? as i16 as u16],
+            ValueType::U16 => vec![range(0.0, f64::from(u16::MAX))? as u16],
+            ValueType::I32 => {
+                self.split(range(f64::from(i32::MIN), f64::from(i32::MAX))? as i32 as u32)
+            }
+            ValueType::U32 => self.split(range(0.0, f64::from(u32::MAX))? as u32),
+            ValueType::F32 => self.split((raw as f32).to_bits()),
+        })
+    }
+
+    /// The step between two neighbouring encodable values near `value` (in value units).
+    pub fn resolution(&self, value: f64) -> f64 {
+        let step = match self.value_type {
+            ValueType::F32 => {
+                let raw = ((value - self.offset) / self.scale).abs() as f32;
+                let next = f32::from_bits(raw.to_bits() + 1);
+                f64::from(next) - f64::from(raw)
+            }
+            _ => 1.0,
+        };
+        step * self.scale.abs()
+    }
+}
+
+/// Where the joints are: `count` values from `start`, optionally with UR revolution counters.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JointMap {
+    /// Input or holding registers.
+    #[serde(default)]
+    pub table: Table,
+    /// The first register of joint 1.
+    pub start: u16,
+    /// How many joints.
+    pub count: usize,
+    /// How each joint value is encoded.
+    pub encoding: Encoding,
+    /// The unit of the decoded value.
+    pub unit: JointUnit,
+    /// UR layout: the first of `count` revolution-counter registers (signed 16-bit turns, so
+    /// 65535 for a negative angle); the joint is `turns · 360° + angle register`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub revolutions: Option<u16>,
+}
+
+/// Written last to make the controller take a new frame.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Commit {
+    /// The holding register.
+    pub register: u16,
+    /// The value written to it.
+    pub value: u16,
+}
+
+fn default_frame_number() -> u32 {
+    1
+}
+
+/// Where the user frame is written: its numbers in `format`, from holding register `start`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrameMap {
+    /// How the controller writes the frame as numbers.
+    pub format: FrameFormat,
+    /// The first holding register.
+    pub start: u16,
+    /// How each number is encoded.
+    pub encoding: Encoding,
+    /// The register written last, if the controller needs one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub commit: Option<Commit>,
+    /// The user frame number these registers are (a map has one slot).
+    #[serde(default = "default_frame_number")]
+    pub number: u32,
+}
+
+/// The whole register map of a Modbus controller.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RegisterMap {
+    /// The joints.
+    pub joints: JointMap,
+    /// The user frame, if the controller takes one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frame: Option<FrameMap>,
+}
+
+/// A contiguous block of registers to read in one request.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Span {
+    /// The table.
+    pub table: Table,
+    /// The first register.
+    pub start: u16,
+    /// How many registers.
+    pub count: u16,
+}
+
+impl JointMap {
+    /// Turns of the full circle in the joint's unit (for the UR layout).
+    fn turn(&self) -> f64 {
+        if self.unit == JointUnit::Deg {
+            360.0
+        } else {
+            std::f64::consts::TAU
+        }
+    }
+
+    /// The one block that holds every joint register, so that a snapshot is one request
+    /// (one moment). Fails if the registers are further apart than one request can read.
+    pub fn span(&self) -> Result<Span, DriverError> {
+        self.encoding.validate("joints.encoding")?;
+        if self.count == 0 {
+            return Err(DriverError::config("joints.count must be at least 1"));
+        }
+        let start = usize::from(self.start);
+        let mut end = start + self.count * self.encoding.width();
+        let mut first = start;
+        if let Some(rev) = self.revolutions {
+            if self.encoding.width() != 1 {
+                return Err(DriverError::config(
+                    "joints.revolutions (UR layout) needs a 16-bit joint encoding",
+                ));
+            }
+            first = first.min(usize::from(rev));
+            end = end.max(usize::from(rev) + self.count);
+        }
+        let count = end - first;
+        if count > MAX_READ_REGISTERS || end > 65536 {
+            return Err(DriverError::config(format!(
+                "the joint registers span {count} registers from {first}; one request reads at \
+                 most {MAX_READ_REGISTERS}, and a snapshot must be one request (one moment)"
+            )));
+        }
+        Ok(Span {
+            table: self.table,
+            start: first as u16,
+            count: count as u16,
+        })
+    }
+
+    /// The joints (internal units) in the block `words` read from `span`.
+    pub fn decode(&self, span: &Span, words: &[u16]) -> Result<Vec<f64>, DriverError> {
+        if words.len() != usize::from(span.count) {
+            return Err(DriverError::protocol(format!(
+                "asked for {} registers from {}, got {}",
+                span.count,
+                span.start,
+                words.len()
+            )));
+        }
+        let width = self.encoding.width();
+        let at = |register: usize| register - usize::from(span.start);
+        (0..self.count)
+            .map(|i| {
+                let register = usize::from(self.start) + i * width;
+                let mut value = self
+                    .encoding
+                    .decode(&words[at(register)..at(register) + width]);
+                if let Some(rev) = self.revolutions {
+                    let turns = f64::from(words[at(usize::from(rev) + i)] as i16);
+                    value += turns * self.turn();
+                }
+                if !value.is_finite() {
+                    return Err(DriverError::NotFinite {
+                        what: format!("joint {} (register {register})", i + 1),
+                        value,
+                    });
+                }
+                Ok(self.unit.to_internal(value))
+            })
+            .collect()
+    }
+
+    /// The register block (as [`Self::span`]) that holds `joints` (internal units).
+    pub fn encode(&self, joints: &[f64]) -> Result<Vec<u16>, DriverError> {
+        let span = self.span()?;
+        if joints.len() != self.count {
+            return Err(DriverError::config(format!(
+                "{} joint values for a map of {} joints",
+                joints.len(),
+                self.count
+            )));
+        }
+        let mut words = vec![0u16; usize::from(span.count)];
+        let width = self.encoding.width();
+        for (i, q) in joints.iter().enumerate() {
+            let what = format!("joint {}", i + 1);
+            let mut value = self.unit.from_internal(*q);
+            if let Some(rev) = self.revolutions {
+                let turns = (value / self.turn()).floor();
+                value -= turns * self.turn();
+                words[usize::from(rev - span.start) + i] = turns as i16 as u16;
+            }
+            let at = usize::from(self.start - span.start) + i * width;
+            words[at..at + width].copy_from_slice(&self.encoding.encode(value, &what)?);
+        }
+        Ok(words)
+    }
+
+    /// The smallest step of a joint value, in internal units (rad or mm), near `q`.
+    pub fn resolution(&self, q: f64) -> f64 {
+        let value = self.unit.from_internal(q);
+        self.unit.to_internal(self.encoding.resolution(value)).abs()
+    }
+}
+
+impl FrameMap {
+    /// How many registers the frame takes (without the commit register).
+    pub fn registers(&self) -> usize {
+        self.format.len() * self.encoding.width()
+    }
+
+    /// The registers that hold `values` (the frame's numbers in its format).
+    pub fn encode(&self, values: &[f64]) -> Result<Vec<u16>, DriverError> {
+        let mut words = Vec::with_capacity(self.registers());
+        for (i, v) in values.iter().enumerate() {
+            words.extend(
+                self.encoding
+                    .encode(*v, &format!("frame value {}", i + 1))?,
+            );
+        }
+        Ok(words)
+    }
+
+    /// The frame's numbers held in `words`.
+    pub fn decode(&self, words: &[u16]) -> Vec<f64> {
+        words
+            .chunks(self.encoding.width())
+            .map(|w| self.encoding.decode(w))
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn ur_map() -> JointMap {
+        JointMap {
+            table: Table::Holding,
+            start: 270,
+            count: 6,
+            encoding: Encoding::new(ValueType::U16).scaled(0.001),
+            unit: JointUnit::Rad,
+            revolutions: Some(320),
+        }
+    }
+
+    #[test]
+    fn ur_layout_negative_angle_has_counter_65535() {
+        let map = ur_map();
+        let words = map.encode(&[-0.5, 0.5, 0.0, 3.0, -3.0, 6.0]).unwrap();
+        let span = map.span().unwrap();
+        assert_eq!((span.start, span.count), (270, 56));
+        assert_eq!(words[50], 65535);
+        assert_eq!(words[51], 0);
+        assert_eq!(words[0], 5783); // 2π - 0.5 in mrad
+        let back = map.decode(&span, &words).unwrap();
+        for (a, b) in back.iter().zip([-0.5, 0.5, 0.0, 3.0, -3.0, 6.0]) {
+            assert!((a - b).abs() <= 0.0006, "{a} {b}");
+        }
+    }
+
+    #[test]
+    fn word_orders_differ() {
+        let hi = Encoding::new(ValueType::I32);
+        let lo = Encoding {
+            word_order: WordOrder::LowFirst,
+            ..hi
+        };
+        assert_eq!(hi.encode(65536.0 + 2.0, "x").unwrap(), vec![1, 2]);
+        assert_eq!(lo.encode(65536.0 + 2.0, "x").unwrap(), vec![2, 1]);
+        assert_eq!(hi.decode(&[0xFFFF, 0xFFFE]), -2.0);
+    }
+
+    #[test]
+    fn out_of_range_names_the_value() {
+        let err = Encoding::new(ValueType::U16)
+            .encode(-1.0, "joint 3")
+            .unwrap_err();
+        assert!(err.to_string().contains("joint 3"), "{err}");
+    }
+
+    #[test]
+    fn too_wide_a_span_is_a_wiring_error() {
+        let mut map = ur_map();
+        map.revolutions = Some(1000);
+        assert!(matches!(map.span(), Err(DriverError::Config { .. })));
+    }
+
+    #[test]
+    fn nan_register_is_reported() {
+        let map = JointMap {
+            table: Table::Input,
+            start: 0,
+            count: 2,
+            encoding: Encoding::new(ValueType::F32),
+            unit: JointUnit::Deg,
+            revolutions: None,
+        };
+        let nan = f32::NAN.to_bits();
+        let words = [0, 0, (nan >> 16) as u16, nan as u16];
+        let err = map.decode(&map.span().unwrap(), &words).unwrap_err();
+        assert!(err.to_string().contains("joint 2 (register 2)"), "{err}");
+    }
+
+    fn any_encoding() -> impl Strategy<Value = Encoding> {
+        (
+            prop_oneof![
+                Just(ValueType::I16),
+                Just(ValueType::U16),
+                Just(ValueType::I32),
+                Just(ValueType::U32),
+                Just(ValueType::F32)
+            ],
+            prop_oneof![Just(WordOrder::HighFirst), Just(WordOrder::LowFirst)],
+            prop_oneof![Just(1.0), Just(0.001), Just(0.01), Just(1e-6)],
+            -10.0..10.0f64,
+        )
+            .prop_map(|(value_type, word_order, scale, offset)| Encoding {
+                value_type,
+                word_order,
+                scale,
+                offset,
+            })
+    }
+
+    proptest! {
+        #[test]
+        fn encode_decode_within_resolution(enc in any_encoding(), unit in 0.0..1.0f64) {
+            let lo = match enc.value_type {
+                ValueType::U16 | ValueType::U32 => enc.offset,
+                _ => enc.offset - 30.0 * enc.scale,
+            };
+            let value = lo + unit * 60.0 * enc.scale;
+            let words = enc.encode(value, "v").unwrap();
+            prop_assert_eq!(words.len(), enc.width());
+            let back = enc.decode(&words);
+            prop_assert!((back - value).abs() <= enc.resolution(value) * 0.5 + 1e-12,
+                "{:?} {} {}", enc, value, back);
+        }
+
+        #[test]
+        fn joint_block_round_trips(q in proptest::collection::vec(-6.2..6.2f64, 6)) {
+            let map = ur_map();
+            let span = map.span().unwrap();
+            let back = map.decode(&span, &map.encode(&q).unwrap()).unwrap();
+            for (a, b) in back.iter().zip(&q) {
+                prop_assert!((a - b).abs() <= 0.0005 + 1e-12);
+            }
+        }
+    }
+}

@@ -1,0 +1,275 @@
+//! Modbus TCP and RTU links (tokio-modbus 0.17): joints from input or holding registers,
+//! the user frame written to holding registers, a commit register last, then read back.
+//!
+//! One snapshot is one read request covering every joint register (also the UR revolution
+//! counters), so it is one moment of the controller. tokio-modbus is async and has no timeout
+//! of its own: the link owns a current-thread runtime and runs each request under
+//! `tokio::time::timeout`. After a timeout, a dropped connection or a bad frame the connection
+//! is dropped and reopened (with backoff) before the next request, so that a late reply can
+//! never be taken for the answer to a later request.
+
+pub mod bank;
+pub mod map;
+pub mod serve;
+pub mod transport;
+
+use std::time::{Duration, SystemTime};
+
+use tokio_modbus::client::{Context, Reader, Writer};
+
+use self::map::{RegisterMap, Span, Table};
+use self::transport::{RxTap, Transport, diagnose_rtu};
+use super::{
+    Backoff, ControllerLink, DriverError, FrameTolerance, JointSnapshot, Sequencer, UserFrame,
+};
+
+/// One Modbus request.
+#[derive(Debug, Clone)]
+enum Op {
+    Read(Span),
+    Write { start: u16, words: Vec<u16> },
+}
+
+impl Op {
+    fn first_register(&self) -> u16 {
+        match self {
+            Self::Read(span) => span.start,
+            Self::Write { start, .. } => *start,
+        }
+    }
+
+    fn describe(&self) -> String {
+        match self {
+            Self::Read(span) => format!(
+                "read {} {} registers from {}",
+                span.count,
+                if span.table == Table::Input {
+                    "input"
+                } else {
+                    "holding"
+                },
+                span.start
+            ),
+            Self::Write { start, words } => {
+                format!("write {} holding registers from {start}", words.len())
+            }
+        }
+    }
+
+    async fn run(&self, ctx: &mut Context) -> tokio_modbus::Result<Vec<u16>> {
+        match self {
+            Self::Read(span) if span.table == Table::Input => {
+                ctx.read_input_registers(span.start, span.count).await
+            }
+            Self::Read(span) => ctx.read_holding_registers(span.start, span.count).await,
+            Self::Write { start, words } if words.len() == 1 => ctx
+                .write_single_register(*start, words[0])
+                .await
+                .map(|r| r.map(|()| Vec::new())),
+            Self::Write { start, words } => ctx
+                .write_multiple_registers(*start, words)
+                .await
+                .map(|r| r.map(|()| Vec::new())),
+        }
+    }
+}
+
+/// A link to a Modbus controller over TCP or RTU.
+pub struct ModbusLink {
+    runtime: tokio::runtime::Runtime,
+    transport: Transport,
+    unit: u8,
+    map: RegisterMap,
+    span: Span,
+    timeout: Duration,
+    connection: Option<(Context, Option<RxTap>)>,
+    /// Set after a fault: drain the line this long before the next request.
+    resync: Option<Duration>,
+    backoff: Backoff,
+    sequencer: Sequencer,
+}
+
+impl ModbusLink {
+    /// A link to unit `unit` at `transport` with register map `map`; each request is bounded
+    /// by `timeout`. Nothing is opened until the first request.
+    pub fn new(
+        transport: Transport,
+        unit: u8,
+        map: RegisterMap,
+        timeout: Duration,
+    ) -> Result<Self, DriverError> {
+        let span = map.joints.span()?;
+        if let Some(frame) = &map.frame {
+            frame.encoding.validate("frame.encoding")?;
+        }
+        let runtime = tokio::runtime::Builder::new_current_thread()
+            .enable_all()
+            .build()
+            .map_err(|e| DriverError::config(format!("cannot start the I/O runtime: {e}")))?;
+        Ok(Self {
+            runtime,
+            transport,
+            unit,
+            map,
+            span,
+            timeout,
+            connection: None,
+            resync: None,
+            backoff: Backoff::default(),
+            sequencer: Sequencer::default(),
+        })
+    }
+
+    /// The register map.
+    pub fn map(&self) -> &RegisterMap {
+        &self.map
+    }
+
+    /// The open connection, opening it first if needed (and if the backoff allows).
+    fn take_connection(&mut self) -> Result<(Context, Option<RxTap>), DriverError> {
+        if let Some(connection) = self.connection.take() {
+            return Ok(connection);
+        }
+        if let Err(left) = self.backoff.ready() {
+            return Err(DriverError::disconnected(
+                self.transport.to_string(),
+                format!("reconnecting in {} ms", left.as_millis()),
+            ));
+        }
+        let connect = self.transport.connect(self.unit, self.timeout, self.resync);
+        match self.runtime.block_on(connect) {
+            Ok(connection) => {
+                self.backoff.succeeded();
+                self.resync = None;
+                Ok(connection)
+            }
+            Err(e) => {
+                self.backoff.failed();
+                Err(e)
+            }
+        }
+    }
+
+    fn call(&mut self, op: Op) -> Result<Vec<u16>, DriverError> {
+        let timeout = self.timeout;
+        let (mut ctx, tap) = self.take_connection()?;
+        if let Some(tap) = &tap {
+            tap.clear();
+        }
+        let outcome = self
+            .runtime
+            .block_on(async { tokio::time::timeout(timeout, op.run(&mut ctx)).await });
+        let result = classify(outcome, &op, timeout, tap.as_ref(), &self.transport);
+        match &result {
+            Err(e) if e.needs_reconnect() => self.resync = Some(timeout),
+            _ => self.connection = Some((ctx, tap)),
+        }
+        result
+    }
+
+    fn frame_map(&self, number: u32) -> Result<&map::FrameMap, DriverError> {
+        let frame = self
+            .map
+            .frame
+            .as_ref()
+            .ok_or_else(|| DriverError::Unsupported {
+                detail: "this register map has no user frame registers ([driver.frame])".into(),
+            })?;
+        if frame.number != number {
+            return Err(DriverError::Unsupported {
+                detail: format!(
+                    "this register map holds user frame {} only, not {number}",
+                    frame.number
+                ),
+            });
+        }
+        Ok(frame)
+    }
+}
+
+/// Turns the outcome of one request into words or a typed error.
+fn classify(
+    outcome: Result<tokio_modbus::Result<Vec<u16>>, tokio::time::error::Elapsed>,
+    op: &Op,
+    timeout: Duration,
+    tap: Option<&RxTap>,
+    transport: &Transport,
+) -> Result<Vec<u16>, DriverError> {
+    match outcome {
+        Err(_) => Err(match tap {
+            Some(tap) => diagnose_rtu(&tap.bytes(), &op.describe(), timeout),
+            None => DriverError::timeout(op.describe(), timeout),
+        }),
+        Ok(Err(tokio_modbus::Error::Transport(e))) => {
+            Err(DriverError::disconnected(transport.to_string(), e))
+        }
+        Ok(Err(tokio_modbus::Error::Protocol(e))) => {
+            Err(DriverError::protocol(format!("{}: {e}", op.describe())))
+        }
+        Ok(Ok(Err(exception))) => Err(DriverError::Exception {
+            code: u8::from(exception),
+            name: format!("{exception:?}"),
+            register: op.first_register(),
+        }),
+        Ok(Ok(Ok(words))) => Ok(words),
+    }
+}
+
+impl ControllerLink for ModbusLink {
+    fn read_snapshot(&mut self) -> Result<JointSnapshot, DriverError> {
+        let words = self.call(Op::Read(self.span))?;
+        let at = SystemTime::now();
+        let joints = self.map.joints.decode(&self.span, &words)?;
+        Ok(self.sequencer.stamp(at, joints))
+    }
+
+    fn write_user_frame(&mut self, number: u32, frame: &UserFrame) -> Result<(), DriverError> {
+        let map = self.frame_map(number)?.clone();
+        let words = map.encode(&map.format.to_wire(frame))?;
+        self.call(Op::Write {
+            start: map.start,
+            words,
+        })?;
+        if let Some(commit) = map.commit {
+            self.call(Op::Write {
+                start: commit.register,
+                words: vec![commit.value],
+            })?;
+        }
+        Ok(())
+    }
+
+    fn read_user_frame(&mut self, number: u32) -> Result<UserFrame, DriverError> {
+        let map = self.frame_map(number)?.clone();
+        let words = self.call(Op::Read(Span {
+            table: Table::Holding,
+            start: map.start,
+            count: map.registers() as u16,
+        }))?;
+        let values = map.decode(&words);
+        map.format
+            .from_wire(&values, &format!("user frame registers from {}", map.start))
+    }
+
+    fn frame_tolerance(&self, frame: &UserFrame) -> FrameTolerance {
+        match &self.map.frame {
+            Some(map) => {
+                let resolution: Vec<f64> = map
+                    .format
+                    .to_wire(frame)
+                    .iter()
+                    .map(|v| map.encoding.resolution(*v))
+                    .collect();
+                map.format.tolerance(&resolution)
+            }
+            None => FrameTolerance {
+                position_mm: 0.0,
+                rotation_rad: 0.0,
+            },
+        }
+    }
+
+    fn describe(&self) -> String {
+        format!("{} unit {}", self.transport, self.unit)
+    }
+}

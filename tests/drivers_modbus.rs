@@ -1,0 +1,258 @@
+//! Modbus TCP and RTU links against real tokio-modbus peers (loopback, pseudo-terminals),
+//! with faults injected by the peers.
+
+use std::time::Duration;
+
+use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+use teach_station::drivers::line_settings::Framing;
+use teach_station::drivers::modbus::{
+    ModbusLink,
+    bank::{Fault, RegisterBank},
+    map::{Commit, Encoding, FrameMap, JointMap, RegisterMap, Table, ValueType},
+    serve::{serve_rtu, serve_tcp},
+    transport::Transport,
+};
+use teach_station::drivers::{
+    ControllerLink, DriverError, FrameFormat, JointUnit, UserFrame, upload_and_verify,
+};
+
+const TIMEOUT: Duration = Duration::from_millis(200);
+
+fn plc_map() -> RegisterMap {
+    RegisterMap {
+        joints: JointMap {
+            table: Table::Input,
+            start: 0,
+            count: 6,
+            encoding: Encoding::new(ValueType::F32),
+            unit: JointUnit::Deg,
+            revolutions: None,
+        },
+        frame: Some(FrameMap {
+            format: FrameFormat::Fanuc,
+            start: 100,
+            encoding: Encoding::new(ValueType::F32),
+            commit: Some(Commit {
+                register: 112,
+                value: 1,
+            }),
+            number: 1,
+        }),
+    }
+}
+
+fn ur_map() -> RegisterMap {
+    RegisterMap {
+        joints: JointMap {
+            table: Table::Holding,
+            start: 270,
+            count: 6,
+            encoding: Encoding::new(ValueType::U16).scaled(0.001),
+            unit: JointUnit::Rad,
+            revolutions: Some(320),
+        },
+        frame: Some(FrameMap {
+            format: FrameFormat::Ur,
+            start: 128,
+            encoding: Encoding::new(ValueType::I32).scaled(1e-6),
+            commit: Some(Commit {
+                register: 140,
+                value: 1,
+            }),
+            number: 1,
+        }),
+    }
+}
+
+const Q: [f64; 6] = [0.1, -1.2, 1.5, -0.3, 1.57, -2.5];
+
+fn tcp_peer(
+    map: &RegisterMap,
+    unit: u8,
+) -> (
+    RegisterBank,
+    teach_station::drivers::modbus::serve::PeerHandle,
+    ModbusLink,
+) {
+    let bank = RegisterBank::default();
+    bank.set_joints(&map.joints, &Q).unwrap();
+    let peer = serve_tcp(bank.clone(), unit, "127.0.0.1:0".parse().unwrap()).unwrap();
+    let link = ModbusLink::new(
+        Transport::Tcp {
+            address: peer.address.unwrap(),
+        },
+        unit,
+        map.clone(),
+        TIMEOUT,
+    )
+    .unwrap();
+    (bank, peer, link)
+}
+
+fn assert_joints(got: &[f64], tol: f64) {
+    assert_eq!(got.len(), 6);
+    for (a, b) in got.iter().zip(Q) {
+        assert!((a - b).abs() <= tol, "{got:?}");
+    }
+}
+
+fn frame() -> UserFrame {
+    UserFrame::new(Isometry3::from_parts(
+        Translation3::new(912.25, -140.5, 305.125),
+        UnitQuaternion::from_euler_angles(0.02, -0.03, 1.2),
+    ))
+}
+
+#[test]
+fn tcp_plc_map_reads_snapshots_and_uploads() {
+    let (bank, _peer, mut link) = tcp_peer(&plc_map(), 1);
+    let s1 = link.read_snapshot().unwrap();
+    let s2 = link.read_snapshot().unwrap();
+    assert_eq!((s1.seq, s2.seq), (1, 2));
+    assert_joints(&s1.joints, 1e-6);
+    let (report, _) = upload_and_verify(&mut link, 1, &frame()).unwrap();
+    assert!(report.difference.within(&report.tolerance));
+    let writes = bank.lock().writes.clone();
+    assert_eq!(writes.len(), 2, "frame then commit: {writes:?}");
+    assert_eq!(writes[0].0, 100);
+    assert_eq!(writes[0].1.len(), 12);
+    assert_eq!(writes[1], (112, vec![1]));
+    let err = link.write_user_frame(2, &frame()).unwrap_err();
+    assert!(matches!(err, DriverError::Unsupported { .. }), "{err}");
+}
+
+#[test]
+fn tcp_ur_map_unit_255() {
+    let (bank, _peer, mut link) = tcp_peer(&ur_map(), 255);
+    assert_joints(&link.read_snapshot().unwrap().joints, 0.0005 + 1e-12);
+    upload_and_verify(&mut link, 1, &frame()).unwrap();
+    // x in micrometres, high word first.
+    let words = bank.holding(128, 2);
+    let x = ((u32::from(words[0]) << 16) | u32::from(words[1])) as i32;
+    assert_eq!(x, 912_250);
+    assert_eq!(bank.holding(140, 1), vec![1]);
+}
+
+#[test]
+fn tcp_faults_are_reported_and_recovered() {
+    let (bank, _peer, mut link) = tcp_peer(&plc_map(), 1);
+    link.read_snapshot().unwrap();
+
+    bank.inject(Fault::NoReply);
+    assert!(matches!(
+        link.read_snapshot(),
+        Err(DriverError::Timeout { .. })
+    ));
+    assert_joints(&link.read_snapshot().unwrap().joints, 1e-6);
+
+    bank.inject(Fault::Late(TIMEOUT * 2));
+    assert!(matches!(
+        link.read_snapshot(),
+        Err(DriverError::Timeout { .. })
+    ));
+    assert_joints(&link.read_snapshot().unwrap().joints, 1e-6);
+
+    bank.inject(Fault::Exception(2));
+    let err = link.read_snapshot().unwrap_err();
+    assert!(
+        matches!(
+            err,
+            DriverError::Exception {
+                code: 2,
+                register: 0,
+                ..
+            }
+        ),
+        "{err}"
+    );
+    link.read_snapshot().unwrap();
+
+    bank.inject(Fault::Drop);
+    let err = link.read_snapshot().unwrap_err();
+    assert!(matches!(err, DriverError::Disconnected { .. }), "{err}");
+    // The backoff lets the next attempt through after its first wait.
+    std::thread::sleep(Duration::from_millis(150));
+    assert_joints(&link.read_snapshot().unwrap().joints, 1e-6);
+    assert_eq!(bank.drops(), 1);
+
+    let nan = f32::NAN.to_bits();
+    bank.set(Table::Input, 4, &[(nan >> 16) as u16, nan as u16]);
+    let err = link.read_snapshot().unwrap_err();
+    assert!(err.to_string().contains("joint 3 (register 4)"), "{err}");
+    bank.set_joints(&plc_map().joints, &Q).unwrap();
+    assert_joints(&link.read_snapshot().unwrap().joints, 1e-6);
+}
+
+#[test]
+fn tcp_refused_connection_is_disconnected_with_backoff() {
+    let address = {
+        let l = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+        l.local_addr().unwrap()
+    };
+    let mut link = ModbusLink::new(Transport::Tcp { address }, 1, plc_map(), TIMEOUT).unwrap();
+    let err = link.read_snapshot().unwrap_err();
+    assert!(matches!(err, DriverError::Disconnected { .. }), "{err}");
+    let err = link.read_snapshot().unwrap_err();
+    assert!(err.to_string().contains("reconnecting in"), "{err}");
+}
+
+fn rtu_peer() -> (
+    RegisterBank,
+    teach_station::drivers::modbus::serve::PeerHandle,
+    ModbusLink,
+) {
+    let map = plc_map();
+    let bank = RegisterBank::default();
+    bank.set_joints(&map.joints, &Q).unwrap();
+    let peer = serve_rtu(bank.clone(), 1).unwrap();
+    let link = ModbusLink::new(
+        Transport::Rtu {
+            port: peer.port.clone().unwrap(),
+            baud: 19200,
+            framing: Framing::parse("8E1").unwrap(),
+        },
+        1,
+        map,
+        TIMEOUT,
+    )
+    .unwrap();
+    (bank, peer, link)
+}
+
+#[test]
+fn rtu_over_pty_reads_uploads_and_survives_line_faults() {
+    let (bank, _peer, mut link) = rtu_peer();
+    assert_joints(&link.read_snapshot().unwrap().joints, 1e-6);
+    upload_and_verify(&mut link, 1, &frame()).unwrap();
+
+    bank.inject(Fault::BadCrc);
+    let err = link.read_snapshot().unwrap_err();
+    assert!(matches!(err, DriverError::Crc { .. }), "{err}");
+    assert_joints(&link.read_snapshot().unwrap().joints, 1e-6);
+
+    bank.inject(Fault::Garble);
+    let err = link.read_snapshot().unwrap_err();
+    assert!(matches!(err, DriverError::Protocol { .. }), "{err}");
+    assert_joints(&link.read_snapshot().unwrap().joints, 1e-6);
+
+    bank.inject(Fault::NoReply);
+    assert!(matches!(
+        link.read_snapshot(),
+        Err(DriverError::Timeout { .. })
+    ));
+    bank.inject(Fault::Late(TIMEOUT + TIMEOUT / 2));
+    assert!(matches!(
+        link.read_snapshot(),
+        Err(DriverError::Timeout { .. })
+    ));
+    // The late reply is drained before the next request: the answer is the right one.
+    assert_joints(&link.read_snapshot().unwrap().joints, 1e-6);
+
+    bank.inject(Fault::Exception(4));
+    let err = link.read_snapshot().unwrap_err();
+    assert!(
+        matches!(err, DriverError::Exception { code: 4, .. }),
+        "{err}"
+    );
+    assert_joints(&link.read_snapshot().unwrap().joints, 1e-6);
+}
