@@ -18,6 +18,7 @@ mod error;
 pub mod line;
 pub mod line_settings;
 pub mod modbus;
+pub mod peer;
 pub mod record;
 pub mod replay;
 pub mod serial;

@@ -1,0 +1,1 @@
+//! slcan drives peer (placeholder).
