@@ -1,0 +1,112 @@
+//! Forward kinematics: the flange and TCP poses for a joint vector, checked or fast.
+
+#![allow(non_snake_case)]
+
+use nalgebra::Isometry3;
+
+use super::error::KinematicsError;
+use super::frame::Frame;
+use super::limits::JointLimit;
+use super::robot::Robot;
+
+impl Robot {
+    /// Checks a joint vector (rad and mm): its length, that every value is finite and inside
+    /// its joint's limits, and that every mimic joint it drives stays inside its own limits.
+    pub fn check_joints(&self, q: &[f64]) -> Result<(), KinematicsError> {
+        if q.len() != self.dof() {
+            return Err(KinematicsError::JointCount {
+                expected: self.dof(),
+                got: q.len(),
+                names: self.joint_names().iter().map(|n| n.to_string()).collect(),
+            });
+        }
+        for (limit, &value) in self.joints.iter().zip(q) {
+            if !value.is_finite() {
+                return Err(KinematicsError::NotFinite {
+                    joint: limit.name.clone(),
+                    value,
+                });
+            }
+            check_limit(limit, value, None)?;
+        }
+        for driven in &self.driven {
+            let step = &self.steps[driven.step];
+            let master = &self.joints[step.variable].name;
+            check_limit(&driven.limit, step.value(q), Some(master))?;
+        }
+        Ok(())
+    }
+
+    /// The flange (tip link) pose in the base frame, in mm, for `q` in rad and mm; `q` is
+    /// checked first (see [`Robot::check_joints`]).
+    pub fn base_T_flange(&self, q: &[f64]) -> Result<Isometry3<f64>, KinematicsError> {
+        self.check_joints(q)?;
+        Ok(self.base_T_flange_unchecked(q))
+    }
+
+    /// The TCP pose in the base frame, in mm: `base_T_flange(q) · flange_T_tcp`.
+    pub fn base_T_tcp(
+        &self,
+        q: &[f64],
+        flange_T_tcp: &Isometry3<f64>,
+    ) -> Result<Isometry3<f64>, KinematicsError> {
+        self.check_joints(q)?;
+        Ok(self.base_T_tcp_unchecked(q, flange_T_tcp))
+    }
+
+    /// [`Robot::base_T_flange`] without the checks, for loops over joint vectors that are
+    /// known to be good (IK, benchmarks).
+    ///
+    /// # Panics
+    /// If `q` has fewer than [`Robot::dof`] entries.
+    pub fn base_T_flange_unchecked(&self, q: &[f64]) -> Isometry3<f64> {
+        self.flange_frame(q).to_isometry()
+    }
+
+    /// [`Robot::base_T_tcp`] without the checks.
+    ///
+    /// # Panics
+    /// If `q` has fewer than [`Robot::dof`] entries.
+    pub fn base_T_tcp_unchecked(&self, q: &[f64], flange_T_tcp: &Isometry3<f64>) -> Isometry3<f64> {
+        self.flange_frame(q)
+            .then(&Frame::from_isometry(flange_T_tcp))
+            .to_isometry()
+    }
+
+    /// The flange frame for `q`: the fixed parts and the joints' own motions, base to tip.
+    #[inline]
+    pub(crate) fn flange_frame(&self, q: &[f64]) -> Frame {
+        assert!(
+            q.len() >= self.dof(),
+            "joint vector of {} values for a robot with {} joints",
+            q.len(),
+            self.dof()
+        );
+        let mut frame = Frame::identity();
+        for step in &self.steps {
+            step.before.apply(&mut frame);
+            step.apply(&mut frame, q);
+        }
+        self.tip_fixed.apply(&mut frame);
+        frame
+    }
+}
+
+fn check_limit(
+    limit: &JointLimit,
+    value: f64,
+    driven_by: Option<&str>,
+) -> Result<(), KinematicsError> {
+    if limit.contains(value) {
+        return Ok(());
+    }
+    let (lower, upper) = limit.display_range();
+    Err(KinematicsError::OutOfLimits {
+        joint: limit.name.clone(),
+        driven_by: driven_by.map(str::to_string),
+        value: limit.kind.to_display(value),
+        lower,
+        upper,
+        unit: limit.kind.unit(),
+    })
+}

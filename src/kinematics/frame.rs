@@ -1,0 +1,226 @@
+//! The fast form of a rigid transform that forward kinematics works in: a rotation matrix and
+//! a translation (mm), with the joint motions about and along classified axes.
+//!
+//! A chain is evaluated as `fixed · joint(q₁) · fixed · joint(q₂) · … · fixed`, from the base.
+//! Each fixed part is classified once at load ([`Fixed`]) and each joint axis too ([`Axis`]),
+//! so an evaluation only does the joints' own rotations, on the columns they touch.
+
+use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3};
+
+/// A rigid transform `a_T_b`: `x_a = rotation · x_b + translation`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Frame {
+    /// The rotation matrix (columns are b's axes in a).
+    pub rotation: Matrix3<f64>,
+    /// b's origin in a, in mm.
+    pub translation: Vector3<f64>,
+}
+
+impl Frame {
+    /// The identity transform.
+    pub fn identity() -> Self {
+        Self {
+            rotation: Matrix3::identity(),
+            translation: Vector3::zeros(),
+        }
+    }
+
+    /// The same transform as a matrix and a translation.
+    pub fn from_isometry(pose: &Isometry3<f64>) -> Self {
+        Self {
+            rotation: pose.rotation.to_rotation_matrix().into_inner(),
+            translation: pose.translation.vector,
+        }
+    }
+
+    /// The same transform as an isometry.
+    pub fn to_isometry(self) -> Isometry3<f64> {
+        let rotation = Rotation3::from_matrix_unchecked(self.rotation);
+        Isometry3::from_parts(
+            Translation3::from(self.translation),
+            UnitQuaternion::from_rotation_matrix(&rotation),
+        )
+    }
+
+    /// `self · other`.
+    pub fn then(&self, other: &Frame) -> Frame {
+        Frame {
+            rotation: self.rotation * other.rotation,
+            translation: self.translation + self.rotation * other.translation,
+        }
+    }
+}
+
+/// A fixed transform between two joints, classified so that the common cases cost less.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Fixed {
+    /// Nothing: the next joint sits at the same frame.
+    Identity,
+    /// A pure translation (mm): the URDF origin had `rpy = 0 0 0`.
+    Translation(Vector3<f64>),
+    /// A general transform.
+    General(Frame),
+}
+
+impl Fixed {
+    /// Classifies `frame` (exact comparisons: only an exactly zero rotation or offset is skipped).
+    pub fn classify(frame: Frame) -> Self {
+        let no_rotation = frame.rotation == Matrix3::identity();
+        match (no_rotation, frame.translation == Vector3::zeros()) {
+            (true, true) => Fixed::Identity,
+            (true, false) => Fixed::Translation(frame.translation),
+            (false, _) => Fixed::General(frame),
+        }
+    }
+
+    /// `frame = frame · self`.
+    #[inline(always)]
+    pub fn apply(&self, frame: &mut Frame) {
+        match self {
+            Fixed::Identity => {}
+            Fixed::Translation(t) => frame.translation += frame.rotation * t,
+            Fixed::General(f) => *frame = frame.then(f),
+        }
+    }
+}
+
+/// A joint axis in its joint frame, with fast paths for the coordinate axes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Axis {
+    /// `±X` (`negative` flips the sense).
+    X { negative: bool },
+    /// `±Y`.
+    Y { negative: bool },
+    /// `±Z`.
+    Z { negative: bool },
+    /// Any other unit vector.
+    General(Unit<Vector3<f64>>),
+}
+
+impl Axis {
+    /// Classifies a unit axis.
+    pub fn classify(axis: Unit<Vector3<f64>>) -> Self {
+        let v = axis.into_inner();
+        let along = |i: usize| (0..3).all(|k| k == i || v[k] == 0.0) && v[i].abs() == 1.0;
+        match (0..3).find(|&i| along(i)) {
+            Some(0) => Axis::X {
+                negative: v[0] < 0.0,
+            },
+            Some(1) => Axis::Y {
+                negative: v[1] < 0.0,
+            },
+            Some(_) => Axis::Z {
+                negative: v[2] < 0.0,
+            },
+            None => Axis::General(axis),
+        }
+    }
+
+    /// The axis as a unit vector.
+    pub fn vector(&self) -> Vector3<f64> {
+        let signed = |negative: &bool, v: Vector3<f64>| if *negative { -v } else { v };
+        match self {
+            Axis::X { negative } => signed(negative, Vector3::x()),
+            Axis::Y { negative } => signed(negative, Vector3::y()),
+            Axis::Z { negative } => signed(negative, Vector3::z()),
+            Axis::General(a) => a.into_inner(),
+        }
+    }
+
+    /// `frame = frame · Rot(axis, angle)`: only the two columns that move are touched.
+    #[inline(always)]
+    pub fn rotate(&self, frame: &mut Frame, angle: f64) {
+        let (s, c) = angle.sin_cos();
+        let r = &mut frame.rotation;
+        // Rot about +i turns column j toward column k, (i, j, k) cyclic; a negative axis flips s.
+        let mut turn = |j: usize, k: usize, s: f64| {
+            let (cj, ck) = (r.column(j).into_owned(), r.column(k).into_owned());
+            r.set_column(j, &(cj * c + ck * s));
+            r.set_column(k, &(ck * c - cj * s));
+        };
+        let sign = |negative: &bool| if *negative { -s } else { s };
+        match self {
+            Axis::X { negative } => turn(1, 2, sign(negative)),
+            Axis::Y { negative } => turn(2, 0, sign(negative)),
+            Axis::Z { negative } => turn(0, 1, sign(negative)),
+            Axis::General(a) => {
+                *r *= Rotation3::from_axis_angle(a, angle).into_inner();
+            }
+        }
+    }
+
+    /// `frame = frame · Trans(axis · distance)`.
+    #[inline(always)]
+    pub fn translate(&self, frame: &mut Frame, distance: f64) {
+        let r = &frame.rotation;
+        let signed = |negative: &bool| if *negative { -distance } else { distance };
+        frame.translation += match self {
+            Axis::X { negative } => r.column(0) * signed(negative),
+            Axis::Y { negative } => r.column(1) * signed(negative),
+            Axis::Z { negative } => r.column(2) * signed(negative),
+            Axis::General(a) => r * (a.into_inner() * distance),
+        };
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn close(a: &Matrix3<f64>, b: &Matrix3<f64>) -> bool {
+        (a - b).abs().max() < 1e-15
+    }
+
+    #[test]
+    fn fast_rotations_match_rodrigues() {
+        let start = Frame {
+            rotation: Rotation3::from_euler_angles(0.3, -1.1, 2.0).into_inner(),
+            translation: Vector3::new(1.0, 2.0, 3.0),
+        };
+        for v in [
+            Vector3::x(),
+            Vector3::y(),
+            Vector3::z(),
+            -Vector3::x(),
+            -Vector3::y(),
+            -Vector3::z(),
+        ] {
+            let axis = Axis::classify(Unit::new_normalize(v));
+            assert!(!matches!(axis, Axis::General(_)), "{v:?} not classified");
+            assert_eq!(axis.vector(), v);
+            let mut f = start;
+            axis.rotate(&mut f, 0.7);
+            let expected = start.rotation
+                * Rotation3::from_axis_angle(&Unit::new_normalize(v), 0.7).into_inner();
+            assert!(close(&f.rotation, &expected), "{v:?}");
+            let mut g = start;
+            axis.translate(&mut g, 5.0);
+            assert!(
+                (g.translation - (start.translation + start.rotation * v * 5.0)).norm() < 1e-14
+            );
+        }
+        assert!(matches!(
+            Axis::classify(Unit::new_normalize(Vector3::new(0.0, 1.0, 1.0))),
+            Axis::General(_)
+        ));
+    }
+
+    #[test]
+    fn fixed_classification() {
+        assert_eq!(Fixed::classify(Frame::identity()), Fixed::Identity);
+        let t = Frame {
+            translation: Vector3::new(0.0, 0.0, 1.0),
+            ..Frame::identity()
+        };
+        assert!(matches!(Fixed::classify(t), Fixed::Translation(_)));
+        let iso = Isometry3::new(Vector3::new(1.0, 2.0, 3.0), Vector3::new(0.1, 0.2, 0.3));
+        let f = Frame::from_isometry(&iso);
+        assert!(matches!(Fixed::classify(f), Fixed::General(_)));
+        assert!(
+            (f.to_isometry().to_homogeneous() - iso.to_homogeneous())
+                .abs()
+                .max()
+                < 1e-15
+        );
+    }
+}

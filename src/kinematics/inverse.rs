@@ -1,0 +1,230 @@
+//! Numeric inverse kinematics: damped least squares (Levenberg-Marquardt) on the TCP pose,
+//! projected onto the joint limits, with seeded random restarts.
+
+#![allow(non_snake_case)]
+
+use std::f64::consts::PI;
+
+use nalgebra::{DMatrix, DVector, Isometry3, Matrix6xX, Vector3, Vector6};
+
+use super::error::IkError;
+use super::frame::Frame;
+use super::limits::{JointKind, JointLimit};
+use super::rng::SplitMix64;
+use super::robot::Robot;
+
+/// Settings of [`Robot::inverse`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct IkOptions {
+    /// Position tolerance of the TCP, mm.
+    pub position_tolerance_mm: f64,
+    /// Rotation tolerance of the TCP, rad.
+    pub rotation_tolerance_rad: f64,
+    /// Iterations of one attempt before it is given up.
+    pub max_iterations: usize,
+    /// Attempts from random joint vectors after the one from the seed has failed.
+    pub restarts: usize,
+    /// Seed of the random restarts: the same seed gives the same answer.
+    pub random_seed: u64,
+}
+
+impl Default for IkOptions {
+    fn default() -> Self {
+        Self {
+            position_tolerance_mm: 1e-6,
+            rotation_tolerance_rad: 1e-9,
+            max_iterations: 100,
+            restarts: 30,
+            random_seed: 0x7EAC_5747,
+        }
+    }
+}
+
+/// Damping limits of the Levenberg-Marquardt iteration.
+const LAMBDA_START: f64 = 1e-3;
+const LAMBDA_MIN: f64 = 1e-12;
+const LAMBDA_MAX: f64 = 1e8;
+
+/// Where one attempt ended.
+struct Attempt {
+    q: Vec<f64>,
+    position_error: f64,
+    rotation_error: f64,
+}
+
+impl Robot {
+    /// A joint vector (rad and mm) that places the TCP (`flange_T_tcp` on the flange) at
+    /// `base_T_tcp` in the base frame, inside the joint limits.
+    ///
+    /// The first attempt starts at `seed_q` (clamped into the limits), so the answer is the
+    /// solution near it when there is one; if it fails, up to `options.restarts` attempts
+    /// start from random joint vectors drawn from `options.random_seed`. Continuous joints come
+    /// back in `(-π, π]`.
+    pub fn inverse(
+        &self,
+        base_T_tcp: &Isometry3<f64>,
+        flange_T_tcp: &Isometry3<f64>,
+        seed_q: &[f64],
+        options: &IkOptions,
+    ) -> Result<Vec<f64>, IkError> {
+        let finite = |p: &Isometry3<f64>| p.to_homogeneous().iter().all(|v| v.is_finite());
+        if !finite(base_T_tcp) || !finite(flange_T_tcp) {
+            return Err(IkError::NotFiniteTarget);
+        }
+        let clamped: Vec<f64> = self
+            .joints
+            .iter()
+            .zip(seed_q)
+            .map(|(l, &v)| l.clamp(v))
+            .collect();
+        self.check_joints(&clamped).map_err(IkError::Seed)?;
+
+        let tool = Frame::from_isometry(flange_T_tcp);
+        let mut rng = SplitMix64::new(options.random_seed);
+        let mut best: Option<Attempt> = None;
+        let mut start = clamped;
+        for _ in 0..=options.restarts {
+            let attempt = self.attempt(base_T_tcp, &tool, start, options);
+            if attempt.position_error <= options.position_tolerance_mm
+                && attempt.rotation_error <= options.rotation_tolerance_rad
+            {
+                return Ok(wrap_continuous(&self.joints, attempt.q));
+            }
+            let score = |a: &Attempt| a.position_error / self.scale() + a.rotation_error;
+            if best.as_ref().is_none_or(|b| score(&attempt) < score(b)) {
+                best = Some(attempt);
+            }
+            start = self.joints.iter().map(|l| random_in(l, &mut rng)).collect();
+        }
+        let best = best.expect("at least one attempt ran");
+        Err(IkError::Unreachable {
+            position_error_mm: best.position_error,
+            rotation_error_deg: best.rotation_error.to_degrees(),
+            best: wrap_continuous(&self.joints, best.q),
+        })
+    }
+
+    /// The length that weighs a rotation error against a position error: one radian counts
+    /// like this many mm (the reach, or 1 m when the reach is unknown or zero).
+    fn scale(&self) -> f64 {
+        if self.reach.is_finite() && self.reach > 0.0 {
+            self.reach
+        } else {
+            1000.0
+        }
+    }
+
+    /// One Levenberg-Marquardt descent from `q`.
+    fn attempt(
+        &self,
+        target: &Isometry3<f64>,
+        tool: &Frame,
+        mut q: Vec<f64>,
+        options: &IkOptions,
+    ) -> Attempt {
+        let n = self.dof();
+        let scale = self.scale();
+        let mut jacobian = Matrix6xX::zeros(n);
+        let mut tcp = self.tcp_and_jacobian(&q, tool, &mut jacobian);
+        let mut error = weighted_error(target, &tcp, scale);
+        let mut lambda = LAMBDA_START;
+        for _ in 0..options.max_iterations {
+            let (position, rotation) = split(&error, scale);
+            if position <= options.position_tolerance_mm
+                && rotation <= options.rotation_tolerance_rad
+            {
+                break;
+            }
+            let mut weighted = jacobian.clone();
+            weighted.fixed_rows_mut::<3>(3).scale_mut(scale);
+            let normal: DMatrix<f64> = weighted.transpose() * &weighted;
+            let gradient: DVector<f64> = weighted.transpose() * error;
+            let largest = normal.diagonal().max().max(f64::MIN_POSITIVE);
+            let mut improved = false;
+            while lambda <= LAMBDA_MAX {
+                let mut damped = normal.clone();
+                for i in 0..n {
+                    damped[(i, i)] += lambda * (normal[(i, i)] + 1e-9 * largest);
+                }
+                let Some(step) = damped.cholesky().map(|c| c.solve(&gradient)) else {
+                    lambda *= 10.0;
+                    continue;
+                };
+                let candidate: Vec<f64> = self
+                    .joints
+                    .iter()
+                    .zip(q.iter().zip(step.iter()))
+                    .map(|(l, (v, d))| l.clamp(v + d))
+                    .collect();
+                let candidate_tcp = self.flange_frame(&candidate).then(tool);
+                let candidate_error = weighted_error(target, &candidate_tcp, scale);
+                if candidate_error.norm_squared() < error.norm_squared() {
+                    q = candidate;
+                    tcp = self.tcp_and_jacobian(&q, tool, &mut jacobian);
+                    error = weighted_error(target, &tcp, scale);
+                    lambda = (lambda / 10.0).max(LAMBDA_MIN);
+                    improved = true;
+                    break;
+                }
+                lambda *= 10.0;
+            }
+            if !improved {
+                break;
+            }
+        }
+        let (position_error, rotation_error) = split(&error, scale);
+        Attempt {
+            q,
+            position_error,
+            rotation_error,
+        }
+    }
+}
+
+/// The pose error `[target - tcp position (mm); scale · rotation vector of target·tcp⁻¹]`.
+fn weighted_error(target: &Isometry3<f64>, tcp: &Frame, scale: f64) -> Vector6<f64> {
+    let tcp = tcp.to_isometry();
+    let position: Vector3<f64> = target.translation.vector - tcp.translation.vector;
+    let rotation = (target.rotation * tcp.rotation.inverse()).scaled_axis() * scale;
+    Vector6::new(
+        position.x, position.y, position.z, rotation.x, rotation.y, rotation.z,
+    )
+}
+
+/// Position error (mm) and rotation error (rad) of a weighted error.
+fn split(error: &Vector6<f64>, scale: f64) -> (f64, f64) {
+    (
+        error.fixed_rows::<3>(0).norm(),
+        error.fixed_rows::<3>(3).norm() / scale,
+    )
+}
+
+/// A uniform value inside the limits (continuous joints: a turn; unbounded prismatic: ±1 m).
+fn random_in(limit: &JointLimit, rng: &mut SplitMix64) -> f64 {
+    let bound = if limit.kind == JointKind::Prismatic {
+        1000.0
+    } else {
+        PI
+    };
+    let lower = if limit.lower.is_finite() {
+        limit.lower
+    } else {
+        -bound
+    };
+    let upper = if limit.upper.is_finite() {
+        limit.upper
+    } else {
+        bound
+    };
+    lower + (upper - lower) * rng.unit()
+}
+
+/// Continuous joints brought into `(-π, π]`.
+fn wrap_continuous(limits: &[JointLimit], mut q: Vec<f64>) -> Vec<f64> {
+    for (l, v) in limits.iter().zip(q.iter_mut()) {
+        if l.kind == JointKind::Continuous {
+            *v -= 2.0 * PI * ((*v - PI) / (2.0 * PI)).ceil();
+        }
+    }
+    q
+}

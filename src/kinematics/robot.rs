@@ -1,0 +1,150 @@
+//! The robot model: one serial chain of a URDF, from a base link to a tip link, precomputed
+//! for fast evaluation.
+
+use std::path::Path;
+
+use super::build::build;
+use super::error::KinematicsError;
+use super::frame::{Axis, Fixed, Frame};
+use super::limits::JointLimit;
+use super::parse::{self, TEXT_ORIGIN};
+
+/// Which chain of the URDF tree to use. `None` picks the default.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct ChainSpec {
+    /// The base link; default: the URDF root link.
+    pub base: Option<String>,
+    /// The tip (flange) link; default: the leaf at the end of the longest chain below the base
+    /// (ties: fewest movable joints, then a leaf named `tool0`, then document order).
+    pub tip: Option<String>,
+}
+
+impl ChainSpec {
+    /// The chain from the URDF root to `tip`.
+    pub fn to_tip(tip: impl Into<String>) -> Self {
+        Self {
+            base: None,
+            tip: Some(tip.into()),
+        }
+    }
+}
+
+/// One movable joint of the chain: the fixed transform before it and its motion.
+#[derive(Debug, Clone)]
+pub(crate) struct Step {
+    /// From the previous joint's frame (or the base) to this joint's frame at zero.
+    pub before: Fixed,
+    /// The joint axis in its own frame.
+    pub axis: Axis,
+    /// True for a prismatic joint (mm), false for revolute and continuous (rad).
+    pub prismatic: bool,
+    /// The entry of the joint vector that drives it.
+    pub variable: usize,
+    /// `value = multiplier · q[variable] + offset` (1 and 0 unless it is a mimic joint).
+    pub multiplier: f64,
+    /// See `multiplier`.
+    pub offset: f64,
+}
+
+impl Step {
+    /// This joint's own value (rad or mm) for the joint vector `q`.
+    #[inline(always)]
+    pub fn value(&self, q: &[f64]) -> f64 {
+        self.multiplier * q[self.variable] + self.offset
+    }
+
+    /// `frame = frame · joint(value)`: the joint's own rotation or translation.
+    #[inline(always)]
+    pub(crate) fn apply(&self, frame: &mut Frame, q: &[f64]) {
+        let value = self.value(q);
+        if self.prismatic {
+            self.axis.translate(frame, value);
+        } else {
+            self.axis.rotate(frame, value);
+        }
+    }
+}
+
+/// A mimic joint on the chain, kept for its own limit check.
+#[derive(Debug, Clone)]
+pub(crate) struct Driven {
+    /// The mimic joint's own name, kind and limits.
+    pub limit: JointLimit,
+    /// The step of the chain it is.
+    pub step: usize,
+}
+
+/// A serial chain of a URDF robot, in mm and radians, ready for forward and inverse kinematics.
+///
+/// The joint vector `q` holds one value per movable, non-mimic joint of the chain, in chain
+/// order from base to tip (radians for revolute and continuous joints, mm for prismatic ones),
+/// followed by the joints off the chain that drive a mimic joint on it (if any).
+/// Mimic joints follow their joint: `q_mimic = multiplier · q_joint + offset`.
+#[derive(Debug, Clone)]
+pub struct Robot {
+    pub(crate) name: String,
+    pub(crate) base: String,
+    pub(crate) tip: String,
+    pub(crate) joints: Vec<JointLimit>,
+    pub(crate) steps: Vec<Step>,
+    pub(crate) tip_fixed: Fixed,
+    pub(crate) driven: Vec<Driven>,
+    pub(crate) reach: f64,
+}
+
+impl Robot {
+    /// Loads the chain `spec` of the URDF file at `path`.
+    pub fn from_urdf_file(
+        path: impl AsRef<Path>,
+        spec: ChainSpec,
+    ) -> Result<Self, KinematicsError> {
+        let (urdf, origin) = parse::read_file(path.as_ref())?;
+        build(&urdf, &spec).map_err(|problem| KinematicsError::Model { origin, problem })
+    }
+
+    /// Loads the chain `spec` of a URDF given as text.
+    pub fn from_urdf_str(text: &str, spec: ChainSpec) -> Result<Self, KinematicsError> {
+        let urdf = parse::parse(text, TEXT_ORIGIN)?;
+        build(&urdf, &spec).map_err(|problem| KinematicsError::Model {
+            origin: TEXT_ORIGIN.to_string(),
+            problem,
+        })
+    }
+
+    /// The URDF's robot name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The base link of the chain: FK poses are expressed in its frame.
+    pub fn base_link(&self) -> &str {
+        &self.base
+    }
+
+    /// The tip link of the chain: the flange that the tool is mounted on.
+    pub fn tip_link(&self) -> &str {
+        &self.tip
+    }
+
+    /// The number of entries of the joint vector.
+    pub fn dof(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// The names of the joint vector's entries, in order.
+    pub fn joint_names(&self) -> Vec<&str> {
+        self.joints.iter().map(|j| j.name.as_str()).collect()
+    }
+
+    /// Name, kind and limits (rad or mm) of each entry of the joint vector.
+    pub fn limits(&self) -> &[JointLimit] {
+        &self.joints
+    }
+
+    /// An upper bound of the distance from the base origin to the flange origin, in mm, over
+    /// every joint vector inside the limits (the sum of the chain's link offsets and prismatic
+    /// travels; infinite if a prismatic joint has no limit).
+    pub fn reach(&self) -> f64 {
+        self.reach
+    }
+}
