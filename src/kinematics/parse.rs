@@ -77,9 +77,14 @@ mod tests {
 
     #[test]
     fn xml_syntax_error_has_its_line() {
-        let (line, message) =
-            line_of("<robot name='r'>\n<link name='a'/>\n<link name='b'\n</robot>");
-        assert_eq!(line, Some(4), "{message}");
+        let (line, message) = line_of(
+            "<robot name='r'>
+<link name='a'/>
+<joint name='j' type='fixed'>
+</joint
+</robot>",
+        );
+        assert_eq!(line, Some(5), "{message}");
         assert!(message.starts_with("column"), "{message}");
     }
 
