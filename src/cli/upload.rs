@@ -1,12 +1,104 @@
-//! `teach-station upload` (not built yet).
+//! `teach-station upload`: write a solve result's measured frame, read it back, verify it.
 
+use std::io::BufRead;
+use std::path::PathBuf;
 use std::process::ExitCode;
+
+use anyhow::Context;
+use serde::Deserialize;
+use teach_station::drivers::{UserFrame, upload_and_verify};
+use teach_station::pose::{VendorPoses, isometry_from_rows};
+
+use super::read::CellArgs;
 
 /// Arguments of `teach-station upload`.
 #[derive(Debug, Default, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    #[command(flatten)]
+    cell: CellArgs,
+    /// A `solve --json` result: its `measured_frame.matrix` is uploaded.
+    #[arg(long, value_name = "RESULT.json")]
+    frame: PathBuf,
+    /// The user frame number on the controller.
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    frame_number: u32,
+    /// Show what would be written, write nothing.
+    #[arg(long)]
+    dry_run: bool,
+    /// Do not ask before writing.
+    #[arg(long)]
+    yes: bool,
+}
+
+/// The part of a solve result that upload needs.
+#[derive(Debug, Deserialize)]
+struct SolveResult {
+    measured_frame: MatrixField,
+}
+
+#[derive(Debug, Deserialize)]
+struct MatrixField {
+    matrix: [[f64; 4]; 4],
+}
 
 /// Runs `teach-station upload`.
-pub fn run(_args: Args) -> anyhow::Result<ExitCode> {
-    anyhow::bail!("`upload` is not built yet")
+pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    let text = std::fs::read_to_string(&args.frame)
+        .with_context(|| format!("cannot read {}", args.frame.display()))?;
+    let result: SolveResult = serde_json::from_str(&text).with_context(|| {
+        format!(
+            "{}: expected a solve result with measured_frame.matrix (4x4)",
+            args.frame.display()
+        )
+    })?;
+    let what = format!("{}: measured_frame.matrix", args.frame.display());
+    let frame = UserFrame::new(isometry_from_rows(&result.measured_frame.matrix, &what)?);
+    let (cell, mut link) = args.cell.open()?;
+    let n = args.frame_number;
+    println!(
+        "user frame {n} for {} via {}:",
+        cell.file.name,
+        link.describe()
+    );
+    if let Some(format) = cell.file.driver.frame_format() {
+        let wire: Vec<String> = format
+            .to_wire(&frame)
+            .iter()
+            .map(|v| format!("{v:.6}"))
+            .collect();
+        println!("  written as {format:?}: {}", wire.join(", "));
+    }
+    for line in VendorPoses::of(&frame.pose).lines(3) {
+        println!("  {line}");
+    }
+    if args.dry_run {
+        println!("dry run: nothing written");
+        return Ok(ExitCode::SUCCESS);
+    }
+    if !args.yes && !confirm(n)? {
+        println!("not written");
+        return Ok(ExitCode::from(1));
+    }
+    let (report, _) = upload_and_verify(link.as_mut(), n, &frame)
+        .with_context(|| format!("uploading user frame {n} to {}", link.describe()))?;
+    println!(
+        "written and read back: {:.6} mm, {:.6}° from the frame (the encoding allows {:.6} mm, \
+         {:.6}°)",
+        report.difference.position_mm,
+        report.difference.rotation_rad.to_degrees(),
+        report.tolerance.position_mm,
+        report.tolerance.rotation_rad.to_degrees()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Asks on stdin; only `y` or `yes` goes ahead.
+fn confirm(number: u32) -> anyhow::Result<bool> {
+    eprint!("write user frame {number} to the controller? [y/N] ");
+    let mut answer = String::new();
+    std::io::stdin().lock().read_line(&mut answer)?;
+    Ok(matches!(
+        answer.trim().to_ascii_lowercase().as_str(),
+        "y" | "yes"
+    ))
 }

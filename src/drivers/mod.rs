@@ -14,6 +14,8 @@
 
 mod backoff;
 pub mod can;
+mod checked;
+mod connect;
 mod error;
 pub mod line;
 pub mod line_settings;
@@ -27,6 +29,8 @@ mod upload;
 mod user_frame;
 
 pub use backoff::Backoff;
+pub use checked::{CheckedLink, JointBounds, check_snapshot};
+pub use connect::{Overrides, connect};
 pub use error::DriverError;
 pub use snapshot::{JointSnapshot, JointUnit, Sequencer, check_finite};
 pub use upload::{UploadReport, upload_and_verify};

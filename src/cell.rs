@@ -1,1 +1,0 @@
-//! The cell file: robot model, tool, driver and wiring of one robot cell.

@@ -1,0 +1,129 @@
+//! The sections of a cell file, as serde reads them (unknown keys are errors).
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use nalgebra::Isometry3;
+use serde::{Deserialize, Serialize};
+
+use super::driver::DriverConfig;
+use crate::pose::{self, PoseError};
+
+/// The whole cell file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CellFile {
+    /// A short name of the cell.
+    pub name: String,
+    /// What the cell is, for people.
+    #[serde(default)]
+    pub description: String,
+    /// The robot model.
+    pub robot: RobotSection,
+    /// The tool on the flange (identity if left out).
+    #[serde(default)]
+    pub tool: ToolSection,
+    /// The controller link.
+    pub driver: DriverConfig,
+    /// How touches are taken.
+    #[serde(default)]
+    pub touch: TouchSection,
+    /// The part's nominal features: role name → points `[x, y, z]` in mm, base coordinates.
+    #[serde(default)]
+    pub part: BTreeMap<String, Vec<[f64; 3]>>,
+    /// The simulated controller's hidden truth, for demos and recorded sessions.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub simulation: Option<SimulationSection>,
+}
+
+/// The robot model.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotSection {
+    /// The URDF file, relative to the cell file.
+    pub urdf: PathBuf,
+    /// The base link (default: the URDF root).
+    #[serde(default)]
+    pub base: Option<String>,
+    /// The flange link the tool is mounted on (default: the chain's tip).
+    #[serde(default)]
+    pub tip: Option<String>,
+}
+
+/// The tool: `xyzwpr` (FANUC X, Y, Z mm, W, P, R deg) or a 4x4 `matrix` (mm), not both.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct ToolSection {
+    /// The TCP on the flange as X, Y, Z, W, P, R.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub xyzwpr: Option<[f64; 6]>,
+    /// The TCP on the flange as a 4x4 row-major matrix.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub matrix: Option<[[f64; 4]; 4]>,
+}
+
+impl ToolSection {
+    /// `flange_T_tcp`.
+    pub fn pose(&self) -> Result<Isometry3<f64>, PoseError> {
+        match (&self.xyzwpr, &self.matrix) {
+            (Some(_), Some(_)) => Err(PoseError::Parse {
+                what: "tool".into(),
+                message: "give either xyzwpr or matrix, not both".into(),
+            }),
+            (Some(v), None) => {
+                if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+                    return Err(PoseError::NotFinite {
+                        what: "tool.xyzwpr".into(),
+                        index: i,
+                        value: v[i],
+                    });
+                }
+                Ok(pose::from_fanuc(*v))
+            }
+            (None, Some(m)) => pose::isometry_from_rows(m, "tool.matrix"),
+            (None, None) => Ok(Isometry3::identity()),
+        }
+    }
+}
+
+/// How touches are taken.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TouchSection {
+    /// The standard deviation of one touch, mm (per axis), as the operator achieves it.
+    pub noise_mm: f64,
+}
+
+impl Default for TouchSection {
+    fn default() -> Self {
+        Self { noise_mm: 0.05 }
+    }
+}
+
+/// The hidden truth of the simulated controller.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationSection {
+    /// Where the real part is against the nominal one: the base correction `delta`
+    /// (`real = delta · nominal`) as X, Y, Z, W, P, R (mm, deg).
+    pub part_offset_xyzwpr: [f64; 6],
+    /// The seed of the touch noise.
+    #[serde(default)]
+    pub seed: u64,
+    /// The joints the arm starts at, degrees (default: the middle of the limits).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub home_deg: Option<Vec<f64>>,
+}
+
+impl CellFile {
+    /// `relative` against the directory of the cell file at `cell_path`.
+    pub fn resolve(&self, cell_path: &Path, relative: &Path) -> PathBuf {
+        if relative.is_absolute() {
+            return relative.to_path_buf();
+        }
+        cell_path
+            .parent()
+            .unwrap_or_else(|| Path::new("."))
+            .join(relative)
+    }
+}

@@ -1,0 +1,258 @@
+//! The cell file: robot model, tool, driver and wiring of one robot cell (TOML).
+//!
+//! Paths in the file are relative to the file. Unknown keys are errors that name the key.
+//! Loading also loads the robot model, checks that the driver delivers as many joints as the
+//! chain has, and runs the precision check: the encoding's joint resolution times the arm's
+//! reach, a warning when it exceeds [`PRECISION_WARNING_MM`].
+
+mod driver;
+mod file;
+mod reading;
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::Isometry3;
+use sha2::{Digest, Sha256};
+
+pub use self::driver::{CanTransportKind, DriverConfig};
+pub use self::file::{CellFile, RobotSection, SimulationSection, ToolSection, TouchSection};
+pub use self::reading::{Matrix, Reading};
+use crate::kinematics::{ChainSpec, KinematicsError, Robot};
+
+/// Above this many mm of TCP uncertainty from the joint encoding, loading warns.
+pub const PRECISION_WARNING_MM: f64 = 0.05;
+
+/// What is wrong with a cell file.
+#[derive(Debug, thiserror::Error)]
+pub enum CellError {
+    /// The file could not be read.
+    #[error("cannot read cell file {}: {source}", path.display())]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// The file is not valid TOML or has unknown or missing keys.
+    #[error("cell file {}: {message}", path.display())]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// What the parser said (with the key and line).
+        message: String,
+    },
+    /// The robot model could not be loaded.
+    #[error("cell file {}: robot: {source}", path.display())]
+    Robot {
+        /// The cell file.
+        path: PathBuf,
+        /// Why.
+        source: KinematicsError,
+    },
+    /// A value is out of place.
+    #[error("cell file {}: {detail}", path.display())]
+    Invalid {
+        /// The cell file.
+        path: PathBuf,
+        /// What is wrong and where.
+        detail: String,
+    },
+}
+
+/// A loaded cell: the file's content, the robot model and the checks' warnings.
+#[derive(Debug, Clone)]
+#[allow(non_snake_case)]
+pub struct Cell {
+    /// The cell file.
+    pub path: PathBuf,
+    /// What the file says.
+    pub file: CellFile,
+    /// The robot chain from the base link to the flange.
+    pub robot: Robot,
+    /// The tool: the TCP on the flange, mm.
+    pub flange_T_tcp: Isometry3<f64>,
+    /// SHA-256 (hex) of the cell file and the URDF it names, for the journal.
+    pub hash: String,
+    /// Warnings from loading (the precision check).
+    pub warnings: Vec<String>,
+}
+
+#[allow(non_snake_case)]
+impl Cell {
+    /// Loads and checks the cell file at `path`.
+    pub fn load(path: impl AsRef<Path>) -> Result<Self, CellError> {
+        let path = path.as_ref().to_path_buf();
+        let text = std::fs::read_to_string(&path).map_err(|source| CellError::Read {
+            path: path.clone(),
+            source,
+        })?;
+        Self::from_text(&text, &path)
+    }
+
+    /// Reads a cell from `text` as if it were the file at `path` (paths are relative to it).
+    pub fn from_text(text: &str, path: &Path) -> Result<Self, CellError> {
+        let invalid = |detail: String| CellError::Invalid {
+            path: path.to_path_buf(),
+            detail,
+        };
+        let file: CellFile = toml::from_str(text).map_err(|e| CellError::Parse {
+            path: path.to_path_buf(),
+            message: e.to_string().trim_end().replace('\n', " "),
+        })?;
+        let urdf = file.resolve(path, &file.robot.urdf);
+        let robot = Robot::from_urdf_file(
+            &urdf,
+            ChainSpec {
+                base: file.robot.base.clone(),
+                tip: file.robot.tip.clone(),
+            },
+        )
+        .map_err(|source| CellError::Robot {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let flange_T_tcp = file
+            .tool
+            .pose()
+            .map_err(|e| invalid(format!("tool: {e}")))?;
+        file.driver
+            .validate()
+            .map_err(|e| invalid(format!("driver: {e}")))?;
+        let count = file.driver.joint_count();
+        if let Some(count) = count
+            && count != robot.dof()
+        {
+            return Err(invalid(format!(
+                "driver: delivers {count} joints, the robot {} has {} ({})",
+                robot.name(),
+                robot.dof(),
+                robot.joint_names().join(", ")
+            )));
+        }
+        let urdf_bytes = std::fs::read(&urdf).unwrap_or_default();
+        let mut hasher = Sha256::new();
+        hasher.update(text.as_bytes());
+        hasher.update(&urdf_bytes);
+        let hash = hasher
+            .finalize()
+            .iter()
+            .map(|b| format!("{b:02x}"))
+            .collect();
+        let mut cell = Self {
+            path: path.to_path_buf(),
+            file,
+            robot,
+            flange_T_tcp,
+            hash,
+            warnings: Vec::new(),
+        };
+        if let Some(warning) = cell.precision_warning() {
+            cell.warnings.push(warning);
+        }
+        Ok(cell)
+    }
+
+    /// The TCP uncertainty (mm) that the joint encoding alone allows: the coarsest joint
+    /// resolution (rad, at the joint's largest limit) times the arm's reach.
+    pub fn encoding_precision_mm(&self) -> Option<f64> {
+        let worst = self
+            .robot
+            .limits()
+            .iter()
+            .enumerate()
+            .filter(|(_, l)| l.kind.is_rotation())
+            .filter_map(|(i, l)| {
+                let at = l.lower.abs().max(l.upper.abs());
+                let at = if at.is_finite() {
+                    at
+                } else {
+                    std::f64::consts::PI
+                };
+                self.file.driver.joint_resolution(i, at)
+            })
+            .fold(None, |m: Option<f64>, r| Some(m.map_or(r, |m| m.max(r))))?;
+        Some(worst * self.robot.reach())
+    }
+
+    fn precision_warning(&self) -> Option<String> {
+        let mm = self.encoding_precision_mm()?;
+        (mm > PRECISION_WARNING_MM).then(|| {
+            format!(
+                "precision: the joint encoding resolves the TCP only to about {mm:.2} mm at the \
+                 arm's reach of {:.0} mm (warning above {PRECISION_WARNING_MM} mm): prefer a \
+                 finer register map",
+                self.robot.reach()
+            )
+        })
+    }
+
+    /// A path named in the cell file, relative to the file.
+    pub fn resolve(&self, relative: &Path) -> PathBuf {
+        self.file.resolve(&self.path, relative)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn example(name: &str) -> PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("config/cells")
+            .join(name)
+    }
+
+    #[test]
+    fn plc_cell_loads() {
+        let cell = Cell::load(example("plc-modbus-f32.toml")).unwrap();
+        assert_eq!(cell.robot.dof(), 6);
+        assert_eq!(cell.hash.len(), 64);
+        assert!(cell.warnings.is_empty(), "{:?}", cell.warnings);
+        assert!((cell.flange_T_tcp.translation.z - 180.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn every_example_cell_loads() {
+        for name in [
+            "ur-modbus.toml",
+            "plc-modbus-f32.toml",
+            "plc-modbus-rtu.toml",
+            "serial-ascii.toml",
+            "canopen-slcan.toml",
+        ] {
+            let cell = Cell::load(example(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
+            let precision = cell.encoding_precision_mm().unwrap();
+            // Only the UR map (1 mrad) is coarse enough to warn.
+            assert_eq!(
+                !cell.warnings.is_empty(),
+                name == "ur-modbus.toml",
+                "{name}: {precision}"
+            );
+        }
+    }
+
+    #[test]
+    fn unknown_keys_are_named() {
+        let path = example("plc-modbus-f32.toml");
+        let text = std::fs::read_to_string(&path).unwrap();
+        for (from, to, key) in [
+            ("unit = 1\n", "unit = 1\nunti = 2\n", "unti"),
+            ("noise_mm = 0.05", "noise_mm = 0.05\nnoize = 1", "noize"),
+            ("start = 100", "start = 100\nstrat = 1", "strat"),
+            ("name = ", "nmae = 1\nname = ", "nmae"),
+        ] {
+            let err = Cell::from_text(&text.replacen(from, to, 1), &path).unwrap_err();
+            assert!(err.to_string().contains(key), "{key}: {err}");
+        }
+    }
+
+    #[test]
+    fn joint_count_must_match_the_robot() {
+        let path = example("plc-modbus-f32.toml");
+        let text = std::fs::read_to_string(&path)
+            .unwrap()
+            .replacen("count = 6", "count = 5", 1);
+        let err = Cell::from_text(&text, &path).unwrap_err().to_string();
+        assert!(err.contains("delivers 5 joints"), "{err}");
+    }
+}

@@ -1,0 +1,90 @@
+//! The checks every snapshot passes before anyone sees it: joint count, finite values, and
+//! the robot's joint limits.
+
+use super::{ControllerLink, DriverError, FrameTolerance, JointSnapshot, TouchMarker, UserFrame};
+
+/// One joint's name and limits (rad or mm).
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointBounds {
+    /// The joint's name.
+    pub name: String,
+    /// Lower limit, rad or mm.
+    pub lower: f64,
+    /// Upper limit, rad or mm.
+    pub upper: f64,
+}
+
+/// Slack beyond a limit that is still accepted (encoding rounding), rad or mm.
+const SLACK: f64 = 1e-6;
+
+/// A link whose snapshots are checked against the robot's joints.
+pub struct CheckedLink {
+    inner: Box<dyn ControllerLink>,
+    joints: Vec<JointBounds>,
+}
+
+impl CheckedLink {
+    /// Wraps `inner`, checking every snapshot against `joints`.
+    pub fn new(inner: Box<dyn ControllerLink>, joints: Vec<JointBounds>) -> Self {
+        Self { inner, joints }
+    }
+}
+
+/// Checks `snapshot` against `joints`: count, finite, within limits.
+pub fn check_snapshot(snapshot: &JointSnapshot, joints: &[JointBounds]) -> Result<(), DriverError> {
+    if snapshot.joints.len() != joints.len() {
+        return Err(DriverError::protocol(format!(
+            "the link delivered {} joints, the robot has {}",
+            snapshot.joints.len(),
+            joints.len()
+        )));
+    }
+    for (value, joint) in snapshot.joints.iter().zip(joints) {
+        if !value.is_finite() {
+            return Err(DriverError::NotFinite {
+                what: format!("joint {}", joint.name),
+                value: *value,
+            });
+        }
+        if *value < joint.lower - SLACK || *value > joint.upper + SLACK {
+            return Err(DriverError::OutOfRange {
+                joint: joint.name.clone(),
+                value: *value,
+                limits: (joint.lower, joint.upper),
+            });
+        }
+    }
+    Ok(())
+}
+
+impl ControllerLink for CheckedLink {
+    fn read_snapshot(&mut self) -> Result<JointSnapshot, DriverError> {
+        let snapshot = self.inner.read_snapshot()?;
+        check_snapshot(&snapshot, &self.joints)?;
+        Ok(snapshot)
+    }
+
+    fn write_user_frame(&mut self, number: u32, frame: &UserFrame) -> Result<(), DriverError> {
+        self.inner.write_user_frame(number, frame)
+    }
+
+    fn read_user_frame(&mut self, number: u32) -> Result<UserFrame, DriverError> {
+        self.inner.read_user_frame(number)
+    }
+
+    fn frame_tolerance(&self, frame: &UserFrame) -> FrameTolerance {
+        self.inner.frame_tolerance(frame)
+    }
+
+    fn describe(&self) -> String {
+        self.inner.describe()
+    }
+
+    fn touch_marker(&self) -> Option<TouchMarker> {
+        self.inner.touch_marker()
+    }
+
+    fn captured(&mut self) {
+        self.inner.captured()
+    }
+}
