@@ -1,0 +1,266 @@
+//! `read`, `upload` and `record` end to end on every example cell, the binary against real
+//! peers started in this process (Modbus TCP on loopback, RTU, serial and slcan on ptys).
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+use teach_station::cell::{Cell, DriverConfig};
+use teach_station::drivers::modbus::bank::RegisterBank;
+use teach_station::drivers::modbus::serve::{PeerHandle, serve_rtu, serve_tcp};
+use teach_station::drivers::peer::serial_ascii::SerialPeer;
+use teach_station::drivers::peer::slcan_drives::SlcanPeer;
+use teach_station::drivers::{FrameDifference, FrameFormat, JointSnapshot, UserFrame};
+use teach_station::pose::matrix_rows;
+
+const Q: [f64; 6] = [0.2, -0.3, 0.4, 0.1, 0.6, -0.5];
+
+fn cell_path(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("config/cells")
+        .join(format!("{name}.toml"))
+}
+
+fn run(args: &[&str], stdin: &str) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_teach-station"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(stdin.as_bytes())
+        .unwrap();
+    child.wait_with_output().unwrap()
+}
+
+fn text(out: &Output) -> String {
+    format!(
+        "status {:?}\nstdout:\n{}\nstderr:\n{}",
+        out.status.code(),
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    )
+}
+
+/// The peer of a cell (kept alive while the binary runs).
+#[allow(dead_code)]
+enum Peer {
+    Modbus(RegisterBank, PeerHandle),
+    Serial(SerialPeer),
+    Slcan(SlcanPeer),
+}
+
+fn start_peer(cell: &Cell) -> (Peer, [String; 2]) {
+    match &cell.file.driver {
+        DriverConfig::ModbusTcp { unit, .. } | DriverConfig::ModbusRtu { unit, .. } => {
+            let map = cell.file.driver.register_map().unwrap();
+            let bank = RegisterBank::default();
+            bank.set_joints(&map.joints, &Q).unwrap();
+            if matches!(cell.file.driver, DriverConfig::ModbusTcp { .. }) {
+                let peer = serve_tcp(bank.clone(), *unit, "127.0.0.1:0".parse().unwrap()).unwrap();
+                let address = peer.address.unwrap().to_string();
+                (Peer::Modbus(bank, peer), ["--address".into(), address])
+            } else {
+                let peer = serve_rtu(bank.clone(), *unit).unwrap();
+                let port = peer.port.clone().unwrap();
+                (Peer::Modbus(bank, peer), ["--port".into(), port])
+            }
+        }
+        DriverConfig::Serial { protocol, .. } => {
+            let peer = SerialPeer::start(protocol.clone(), Q.to_vec(), 4).unwrap();
+            let port = peer.port().to_string();
+            (Peer::Serial(peer), ["--port".into(), port])
+        }
+        DriverConfig::Canopen { drives, .. } => {
+            let peer = SlcanPeer::start(drives.clone(), Q.to_vec()).unwrap();
+            let port = peer.port().to_string();
+            (Peer::Slcan(peer), ["--port".into(), port])
+        }
+        DriverConfig::Replay { .. } => unreachable!("no example cell replays"),
+    }
+}
+
+const CELLS: [&str; 5] = [
+    "ur-modbus",
+    "plc-modbus-f32",
+    "plc-modbus-rtu",
+    "serial-ascii",
+    "canopen-slcan",
+];
+
+#[test]
+fn read_json_on_every_example_cell() {
+    for name in CELLS {
+        let cell = Cell::load(cell_path(name)).unwrap();
+        let (_peer, over) = start_peer(&cell);
+        let config = cell_path(name).display().to_string();
+        let out = run(
+            &["read", "--config", &config, &over[0], &over[1], "--json"],
+            "",
+        );
+        assert!(out.status.success(), "{name}: {}", text(&out));
+        let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let joints_deg: Vec<f64> = serde_json::from_value(json["joints_deg"].clone()).unwrap();
+        for (a, b) in joints_deg.iter().zip(Q) {
+            assert!((a - b.to_degrees()).abs() < 0.03, "{name}: {joints_deg:?}");
+        }
+        // The TCP is the cell's FK of the joints the binary read.
+        let snapshot = JointSnapshot {
+            seq: 1,
+            at: std::time::SystemTime::now(),
+            joints: joints_deg.iter().map(|d| d.to_radians()).collect(),
+        };
+        let expected = cell.reading(&snapshot).unwrap().tcp;
+        let tcp: [f64; 3] = serde_json::from_value(json["tcp"].clone()).unwrap();
+        for (a, b) in tcp.iter().zip(expected) {
+            assert!((a - b).abs() < 1e-6, "{name}: {tcp:?} vs {expected:?}");
+        }
+        assert!(json["flange"]["matrix"].is_array(), "{name}");
+        if name == "ur-modbus" {
+            assert!(
+                String::from_utf8_lossy(&out.stderr).contains("precision"),
+                "{}",
+                text(&out)
+            );
+        }
+    }
+}
+
+fn frame() -> UserFrame {
+    UserFrame::new(Isometry3::from_parts(
+        Translation3::new(1002.345, -120.5, 402.75),
+        UnitQuaternion::from_euler_angles(0.004, -0.006, 0.35),
+    ))
+}
+
+fn result_file(dir: &Path) -> PathBuf {
+    let path = dir.join("result.json");
+    let json = serde_json::json!({
+        "method": "three-point",
+        "measured_frame": { "matrix": matrix_rows(&frame().pose) },
+    });
+    std::fs::write(&path, json.to_string()).unwrap();
+    path
+}
+
+#[test]
+fn upload_on_every_example_cell() {
+    let dir = tempfile::tempdir().unwrap();
+    let result = result_file(dir.path()).display().to_string();
+    for name in CELLS {
+        let cell = Cell::load(cell_path(name)).unwrap();
+        let (peer, over) = start_peer(&cell);
+        let config = cell_path(name).display().to_string();
+        let base = [
+            "upload", "--config", &config, &over[0], &over[1], "--frame", &result,
+        ];
+
+        let dry = run(&[&base[..], &["--dry-run"]].concat(), "");
+        assert!(dry.status.success(), "{name}: {}", text(&dry));
+        let declined = run(&base, "n\n");
+        let out = run(&[&base[..], &["--yes"]].concat(), "");
+        if name == "canopen-slcan" {
+            assert!(!out.status.success(), "{name}: {}", text(&out));
+            assert!(
+                String::from_utf8_lossy(&out.stderr).contains("teach-station export"),
+                "{}",
+                text(&out)
+            );
+            continue;
+        }
+        assert_eq!(
+            declined.status.code(),
+            Some(1),
+            "{name}: {}",
+            text(&declined)
+        );
+        assert!(out.status.success(), "{name}: {}", text(&out));
+        assert!(
+            String::from_utf8_lossy(&out.stdout).contains("read back"),
+            "{}",
+            text(&out)
+        );
+        // What the peer holds is the frame, within the encoding.
+        let held = match &peer {
+            Peer::Modbus(bank, _) => {
+                let map = cell.file.driver.register_map().unwrap().frame.unwrap();
+                let writes = bank.lock().writes.clone();
+                assert_eq!(writes.len(), 2, "{name}: only --yes wrote: {writes:?}");
+                let values = map.decode(&bank.holding(map.start, map.registers()));
+                map.format.from_wire(&values, "peer").unwrap()
+            }
+            Peer::Serial(p) => {
+                let frames = p.state().frames.clone();
+                assert_eq!(frames.len(), 1);
+                FrameFormat::Fanuc.from_wire(&frames[&1], "peer").unwrap()
+            }
+            Peer::Slcan(_) => unreachable!(),
+        };
+        let d = FrameDifference::between(&frame(), &held);
+        assert!(
+            d.position_mm < 2e-3 && d.rotation_rad < 1e-4,
+            "{name}: {d:?}"
+        );
+    }
+}
+
+#[test]
+fn record_writes_snapshots_and_bad_input_is_a_clear_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let cell = Cell::load(cell_path("plc-modbus-f32")).unwrap();
+    let (_peer, over) = start_peer(&cell);
+    let out_file = dir.path().join("rec.jsonl");
+    let config = cell_path("plc-modbus-f32").display().to_string();
+    let out = run(
+        &[
+            "record",
+            "--config",
+            &config,
+            &over[0],
+            &over[1],
+            "--out",
+            out_file.to_str().unwrap(),
+            "--count",
+            "5",
+        ],
+        "",
+    );
+    assert!(out.status.success(), "{}", text(&out));
+    let lines = teach_station::drivers::record::read_recording(&out_file).unwrap();
+    assert_eq!(lines.len(), 5);
+    assert_eq!(lines[4].seq, 5);
+
+    // Nothing listens: a clear error, exit 2, no panic.
+    let out = run(
+        &["read", "--config", &config, "--address", "127.0.0.1:1"],
+        "",
+    );
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("127.0.0.1:1"),
+        "{}",
+        text(&out)
+    );
+
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(
+        &bad,
+        std::fs::read_to_string(&config)
+            .unwrap()
+            .replace("[touch]", "[touch]\nnoize = 1"),
+    )
+    .unwrap();
+    let out = run(&["read", "--config", bad.to_str().unwrap()], "");
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("noize"),
+        "{}",
+        text(&out)
+    );
+}
