@@ -1,3 +1,82 @@
-//! Benchmarks of `drivers` (not written yet).
+//! Driver throughput: one joint snapshot over Modbus TCP (in-process tokio-modbus server on
+//! loopback) and over the ASCII serial protocol (peer on a pseudo-terminal).
 
-fn main() {}
+use std::time::Duration;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use teach_station::drivers::ControllerLink;
+use teach_station::drivers::JointUnit;
+use teach_station::drivers::line_settings::Framing;
+use teach_station::drivers::modbus::ModbusLink;
+use teach_station::drivers::modbus::bank::RegisterBank;
+use teach_station::drivers::modbus::map::{Encoding, JointMap, RegisterMap, Table, ValueType};
+use teach_station::drivers::modbus::serve::serve_tcp;
+use teach_station::drivers::modbus::transport::Transport;
+use teach_station::drivers::peer::serial_ascii::SerialPeer;
+use teach_station::drivers::serial::{SerialLink, SerialProtocol};
+
+const Q: [f64; 6] = [-2.0123, -1.2345, 1.5678, -0.3456, 1.5707, -2.5432];
+
+fn modbus_tcp(c: &mut Criterion) {
+    let map = RegisterMap {
+        joints: JointMap {
+            table: Table::Input,
+            start: 0,
+            count: 6,
+            encoding: Encoding::new(ValueType::F32),
+            unit: JointUnit::Deg,
+            revolutions: None,
+        },
+        frame: None,
+    };
+    let bank = RegisterBank::default();
+    bank.set_joints(&map.joints, &Q).unwrap();
+    let peer = serve_tcp(bank, 1, "127.0.0.1:0".parse().unwrap()).unwrap();
+    let transport = Transport::Tcp {
+        address: peer.address.unwrap(),
+    };
+    let mut link = ModbusLink::new(transport, 1, map, Duration::from_secs(1)).unwrap();
+    c.bench_function("modbus_tcp/snapshot", |b| {
+        b.iter(|| link.read_snapshot().unwrap())
+    });
+}
+
+fn serial(c: &mut Criterion) {
+    let protocol = SerialProtocol {
+        request: "GETJ\r".into(),
+        reply_prefix: "J ".into(),
+        separator: " ".into(),
+        terminator: "\r".into(),
+        unit: JointUnit::Deg,
+        joints: 6,
+        joint_decimals: 4,
+        upload: None,
+    };
+    // Four decimals: "J -115.2999 -70.7316 ... \r" is about 60 bytes.
+    let peer = SerialPeer::start(protocol.clone(), Q.to_vec(), 4).unwrap();
+    let reply = protocol.format_joints(&Q, 4);
+    let mut link = SerialLink::new(
+        peer.port().to_string(),
+        115_200,
+        Framing::EIGHT_N_ONE,
+        Duration::from_secs(1),
+        protocol.clone(),
+    )
+    .unwrap();
+    let bytes = reply.len() + protocol.request.len();
+    let bound = 115_200.0 / 10.0 / bytes as f64;
+    eprintln!(
+        "serial/snapshot: request {} + reply {} bytes; at 115200 baud 8N1 the line carries at \
+         most {bound:.0} snapshots/s ({:.0} µs each); goal 90%: {:.0}/s",
+        protocol.request.len(),
+        reply.len(),
+        1e6 / bound,
+        0.9 * bound
+    );
+    c.bench_function("serial/snapshot", |b| {
+        b.iter(|| link.read_snapshot().unwrap())
+    });
+}
+
+criterion_group!(benches, modbus_tcp, serial);
+criterion_main!(benches);

@@ -256,3 +256,72 @@ fn rtu_over_pty_reads_uploads_and_survives_line_faults() {
     );
     assert_joints(&link.read_snapshot().unwrap().joints, 1e-6);
 }
+
+/// The recorded sessions in `mocks/` are exactly what the simulated controller produces
+/// through the real Modbus path (seeded). `REGENERATE_MOCKS=1 cargo test --test
+/// drivers_modbus mocks` writes them anew.
+#[test]
+fn mocks_are_regenerated_bit_for_bit_from_the_simulated_controller() {
+    use teach_station::cell::Cell;
+    use teach_station::drivers::simulated::{METHODS, record_method};
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let cell = Cell::load(root.join("config/cells/plc-modbus-f32.toml")).unwrap();
+    let regenerate = std::env::var_os("REGENERATE_MOCKS").is_some();
+    for (method, roles) in METHODS {
+        let lines = record_method(&cell, method).unwrap();
+        let mut text = String::new();
+        for line in &lines {
+            text.push_str(&serde_json::to_string(line).unwrap());
+            text.push('\n');
+        }
+        let path = root.join("mocks").join(format!("{method}.jsonl"));
+        if regenerate {
+            std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+            std::fs::write(&path, &text).unwrap();
+        } else {
+            let stored = std::fs::read_to_string(&path).unwrap_or_default();
+            assert!(
+                stored == text,
+                "{} differs: REGENERATE_MOCKS=1 cargo test --test drivers_modbus mocks",
+                path.display()
+            );
+        }
+        // The replay driver plays it back touch by touch.
+        let mut replay = teach_station::drivers::replay::ReplayLink::open(&path).unwrap();
+        for line in &lines {
+            assert_eq!(replay.touch_marker(), line.touch);
+            assert_eq!(replay.read_snapshot().unwrap().joints, line.joints);
+            replay.captured();
+        }
+        assert!(matches!(
+            replay.read_snapshot(),
+            Err(DriverError::EndOfRecording { .. })
+        ));
+        // Every role of the method is there, in order.
+        let mut seen: Vec<&str> = lines
+            .iter()
+            .map(|l| l.touch.as_ref().unwrap().role.as_str())
+            .collect();
+        seen.dedup();
+        assert_eq!(seen, roles.to_vec(), "{method}");
+        // The TCP of each touch is on the real part: delta · nominal, within the touch noise.
+        if method != "tcp" {
+            let delta = teach_station::pose::from_fanuc(
+                cell.file.simulation.as_ref().unwrap().part_offset_xyzwpr,
+            );
+            for line in &lines {
+                let marker = line.touch.as_ref().unwrap();
+                let nominal = nalgebra::Point3::from(cell.file.part[&marker.role][marker.index]);
+                let tcp = cell
+                    .robot
+                    .base_T_tcp(&line.joints, &cell.flange_T_tcp)
+                    .unwrap();
+                let error = (tcp.translation.vector - (delta * nominal).coords).norm();
+                assert!(
+                    error < 5.0 * 0.05 * 3f64.sqrt(),
+                    "{method} {marker:?}: {error} mm"
+                );
+            }
+        }
+    }
+}

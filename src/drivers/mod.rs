@@ -24,6 +24,7 @@ pub mod peer;
 pub mod record;
 pub mod replay;
 pub mod serial;
+pub mod simulated;
 mod snapshot;
 mod upload;
 mod user_frame;
