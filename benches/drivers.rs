@@ -15,7 +15,7 @@ use teach_station::drivers::modbus::transport::Transport;
 use teach_station::drivers::peer::serial_ascii::SerialPeer;
 use teach_station::drivers::serial::{SerialLink, SerialProtocol};
 
-const Q: [f64; 6] = [-2.0123, -1.2345, 1.5678, -0.3456, 1.5707, -2.5432];
+const Q: [f64; 6] = [-2.0123, -1.2345, 1.5678, -0.3456, 1.4321, -2.5432];
 
 fn modbus_tcp(c: &mut Criterion) {
     let map = RegisterMap {

@@ -200,6 +200,18 @@ impl SimulatedController {
     }
 }
 
+/// One touch of a generated recording.
+enum Touch {
+    /// A feature point, tool about vertical.
+    Point(Point3<f64>),
+    /// One fixed point, the tool tilted (the `tcp` method).
+    Tilted {
+        point: Point3<f64>,
+        tilt_deg: f64,
+        azimuth_deg: f64,
+    },
+}
+
 /// A recorded session of `method` on the simulated controller of `cell`: every touch of the
 /// method's roles on the cell's nominal features, each read back through a Modbus TCP link
 /// (the real protocol path), with synthetic times from [`RECORDING_EPOCH_MS`], 4 s apart.
@@ -226,35 +238,34 @@ pub fn record_method(cell: &Cell, method: &str) -> Result<Vec<RecordLine>, Drive
                 "the cell's [part] has no {role:?} points for {method}"
             ))
         })?;
-        let touches: Vec<Box<dyn Fn(&mut SimulatedController) -> Result<(), DriverError>>> =
-            if *role == "flange_poses" {
-                let p = Point3::from(points[0]);
-                (0..TCP_POSES)
-                    .map(|k| {
-                        let azimuth = 360.0 * k as f64 / TCP_POSES as f64;
-                        let tilt = if k == 0 {
-                            0.0
-                        } else {
-                            25.0 + 5.0 * (k % 2) as f64
-                        };
-                        Box::new(move |s: &mut SimulatedController| {
-                            s.touch_tilted(&p, tilt, azimuth)
-                        })
-                            as Box<dyn Fn(&mut SimulatedController) -> Result<(), DriverError>>
-                    })
-                    .collect()
-            } else {
-                points
-                    .iter()
-                    .map(|p| {
-                        let p = Point3::from(*p);
-                        Box::new(move |s: &mut SimulatedController| s.touch(&p).map(|_| ()))
-                            as Box<dyn Fn(&mut SimulatedController) -> Result<(), DriverError>>
-                    })
-                    .collect()
-            };
+        let touches: Vec<Touch> = if *role == "flange_poses" {
+            let p = Point3::from(points[0]);
+            (0..TCP_POSES)
+                .map(|k| Touch::Tilted {
+                    point: p,
+                    tilt_deg: if k == 0 {
+                        0.0
+                    } else {
+                        25.0 + 5.0 * (k % 2) as f64
+                    },
+                    azimuth_deg: 360.0 * k as f64 / TCP_POSES as f64,
+                })
+                .collect()
+        } else {
+            points
+                .iter()
+                .map(|p| Touch::Point(Point3::from(*p)))
+                .collect()
+        };
         for (index, touch) in touches.iter().enumerate() {
-            touch(&mut sim)?;
+            match touch {
+                Touch::Point(p) => sim.touch(p).map(|_| ())?,
+                Touch::Tilted {
+                    point,
+                    tilt_deg,
+                    azimuth_deg,
+                } => sim.touch_tilted(point, *tilt_deg, *azimuth_deg)?,
+            }
             let snapshot = link.read_snapshot()?;
             let mut line = RecordLine::of(
                 &snapshot,

@@ -137,7 +137,7 @@ mod tests {
     fn lines_round_trip() {
         let frame = CanFrame::new(0x601, &[0x40, 0x64, 0x60, 0, 0, 0, 0, 0]).unwrap();
         let line = encode(&frame);
-        assert_eq!(line, "t601840646000000000000\r");
+        assert_eq!(line, "t60184064600000000000\r");
         assert_eq!(decode(line.trim_end().as_bytes()).unwrap(), frame);
         assert_eq!(decode(b"t0800").unwrap(), CanFrame::new(0x80, &[]).unwrap());
     }

@@ -57,7 +57,7 @@ impl SlcanPeer {
         let pty = PtyPeer::start("slcan-peer", move |master, stop| {
             let mut io = LineIo::new(master, "peer".into());
             while !stopped(&stop) {
-                match io.read_line(&[b'\r'], Duration::from_millis(20), "command") {
+                match io.read_line(b"\r", Duration::from_millis(20), "command") {
                     Ok((line, _)) => {
                         let replies = answer(&drives, &shared, &line);
                         if io.send(&replies).is_err() {

@@ -136,11 +136,17 @@ pub fn numbers(
         .collect()
 }
 
-/// Numbers written with `decimals`, joined by `separator`.
+/// Numbers written with `decimals`, joined by `separator` (never `-0.000`).
 pub fn join(values: &[f64], decimals: usize, separator: &str) -> String {
     values
         .iter()
-        .map(|v| format!("{v:.decimals$}"))
+        .map(|v| {
+            let text = format!("{v:.decimals$}");
+            match text.strip_prefix('-') {
+                Some(rest) if rest.parse::<f64>() == Ok(0.0) => rest.to_string(),
+                _ => text,
+            }
+        })
         .collect::<Vec<_>>()
         .join(separator)
 }
