@@ -3,32 +3,29 @@
 
 use std::time::Duration;
 
+use std::path::Path;
+
 use criterion::{Criterion, criterion_group, criterion_main};
+use teach_station::cell::{Cell, DriverConfig};
 use teach_station::drivers::ControllerLink;
-use teach_station::drivers::JointUnit;
 use teach_station::drivers::line_settings::Framing;
 use teach_station::drivers::modbus::ModbusLink;
 use teach_station::drivers::modbus::bank::RegisterBank;
-use teach_station::drivers::modbus::map::{Encoding, JointMap, RegisterMap, Table, ValueType};
 use teach_station::drivers::modbus::serve::serve_tcp;
 use teach_station::drivers::modbus::transport::Transport;
 use teach_station::drivers::peer::serial_ascii::SerialPeer;
-use teach_station::drivers::serial::{SerialLink, SerialProtocol};
+use teach_station::drivers::serial::SerialLink;
+
+/// An example cell.
+fn cell(name: &str) -> Cell {
+    Cell::load(Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("config/cells/{name}.toml")))
+        .unwrap()
+}
 
 const Q: [f64; 6] = [-2.0123, -1.2345, 1.5678, -0.3456, 1.4321, -2.5432];
 
 fn modbus_tcp(c: &mut Criterion) {
-    let map = RegisterMap {
-        joints: JointMap {
-            table: Table::Input,
-            start: 0,
-            count: 6,
-            encoding: Encoding::new(ValueType::F32),
-            unit: JointUnit::Deg,
-            revolutions: None,
-        },
-        frame: None,
-    };
+    let map = cell("plc-modbus-f32").file.driver.register_map().unwrap();
     let bank = RegisterBank::default();
     bank.set_joints(&map.joints, &Q).unwrap();
     let peer = serve_tcp(bank, 1, "127.0.0.1:0".parse().unwrap()).unwrap();
@@ -42,15 +39,8 @@ fn modbus_tcp(c: &mut Criterion) {
 }
 
 fn serial(c: &mut Criterion) {
-    let protocol = SerialProtocol {
-        request: "GETJ\r".into(),
-        reply_prefix: "J ".into(),
-        separator: " ".into(),
-        terminator: "\r".into(),
-        unit: JointUnit::Deg,
-        joints: 6,
-        joint_decimals: 4,
-        upload: None,
+    let DriverConfig::Serial { protocol, .. } = cell("serial-ascii").file.driver else {
+        panic!("serial-ascii.toml is a serial cell");
     };
     // Four decimals: "J -115.2999 -70.7316 ... \r" is about 60 bytes.
     let peer = SerialPeer::start(protocol.clone(), Q.to_vec(), 4).unwrap();

@@ -8,60 +8,32 @@ use teach_station::drivers::line_settings::Framing;
 use teach_station::drivers::modbus::{
     ModbusLink,
     bank::{Fault, RegisterBank},
-    map::{Commit, Encoding, FrameMap, JointMap, RegisterMap, Table, ValueType},
+    map::{RegisterMap, Table},
     serve::{serve_rtu, serve_tcp},
     transport::Transport,
 };
-use teach_station::drivers::{
-    ControllerLink, DriverError, FrameFormat, JointUnit, UserFrame, upload_and_verify,
-};
+use teach_station::drivers::{ControllerLink, DriverError, UserFrame, upload_and_verify};
 
 const TIMEOUT: Duration = Duration::from_millis(200);
 
+/// The register map of an example cell.
+fn cell_map(name: &str) -> RegisterMap {
+    teach_station::cell::Cell::load(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("config/cells/{name}.toml")),
+    )
+    .unwrap()
+    .file
+    .driver
+    .register_map()
+    .unwrap()
+}
+
 fn plc_map() -> RegisterMap {
-    RegisterMap {
-        joints: JointMap {
-            table: Table::Input,
-            start: 0,
-            count: 6,
-            encoding: Encoding::new(ValueType::F32),
-            unit: JointUnit::Deg,
-            revolutions: None,
-        },
-        frame: Some(FrameMap {
-            format: FrameFormat::Fanuc,
-            start: 100,
-            encoding: Encoding::new(ValueType::F32),
-            commit: Some(Commit {
-                register: 112,
-                value: 1,
-            }),
-            number: 1,
-        }),
-    }
+    cell_map("plc-modbus-f32")
 }
 
 fn ur_map() -> RegisterMap {
-    RegisterMap {
-        joints: JointMap {
-            table: Table::Holding,
-            start: 270,
-            count: 6,
-            encoding: Encoding::new(ValueType::U16).scaled(0.001),
-            unit: JointUnit::Rad,
-            revolutions: Some(320),
-        },
-        frame: Some(FrameMap {
-            format: FrameFormat::Ur,
-            start: 128,
-            encoding: Encoding::new(ValueType::I32).scaled(1e-6),
-            commit: Some(Commit {
-                register: 140,
-                value: 1,
-            }),
-            number: 1,
-        }),
-    }
+    cell_map("ur-modbus")
 }
 
 const Q: [f64; 6] = [0.1, -1.2, 1.5, -0.3, 1.57, -2.5];

@@ -3,39 +3,31 @@
 use std::time::Duration;
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+use teach_station::cell::DriverConfig;
 use teach_station::drivers::line_settings::Framing;
 use teach_station::drivers::peer::serial_ascii::{SerialFault, SerialPeer};
-use teach_station::drivers::serial::{SerialLink, SerialProtocol, SerialUpload};
-use teach_station::drivers::{
-    ControllerLink, DriverError, FrameFormat, JointUnit, UserFrame, upload_and_verify,
-};
+use teach_station::drivers::serial::{SerialLink, SerialProtocol};
+use teach_station::drivers::{ControllerLink, DriverError, UserFrame, upload_and_verify};
 
 const TIMEOUT: Duration = Duration::from_millis(150);
 const Q: [f64; 6] = [0.1, -0.7, 1.2, 0.0, -1.5, 3.0];
 
+/// The protocol of the example cell `serial-ascii.toml`.
 fn fanuc() -> SerialProtocol {
-    SerialProtocol {
-        request: "GETJ\r".into(),
-        reply_prefix: "J ".into(),
-        separator: " ".into(),
-        terminator: "\r".into(),
-        unit: JointUnit::Deg,
-        joints: 6,
-        joint_decimals: 4,
-        upload: Some(SerialUpload {
-            format: FrameFormat::Fanuc,
-            command: "SETUF {n} {values}\r".into(),
-            ok: "OK".into(),
-            error_prefix: "ERR ".into(),
-            read_back: "GETUF {n}\r".into(),
-            read_back_prefix: "UF {n} ".into(),
-            decimals: 3,
-        }),
+    match teach_station::cell::Cell::load(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("config/cells/serial-ascii.toml"),
+    )
+    .unwrap()
+    .file
+    .driver
+    {
+        DriverConfig::Serial { protocol, .. } => protocol,
+        other => panic!("not a serial cell: {other:?}"),
     }
 }
 
 fn setup() -> (SerialPeer, SerialLink) {
-    let peer = SerialPeer::start(fanuc(), Q.to_vec(), 4).unwrap();
+    let peer = SerialPeer::start(fanuc(), Q.to_vec(), 3).unwrap();
     let link = SerialLink::new(
         peer.port().to_string(),
         115_200,
@@ -49,7 +41,7 @@ fn setup() -> (SerialPeer, SerialLink) {
 
 fn assert_joints(got: &[f64]) {
     for (a, b) in got.iter().zip(Q) {
-        assert!((a - b).abs() <= 0.00005f64.to_radians() + 1e-12, "{got:?}");
+        assert!((a - b).abs() <= 0.0005f64.to_radians() + 1e-12, "{got:?}");
     }
 }
 

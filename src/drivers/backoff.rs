@@ -2,6 +2,8 @@
 
 use std::time::{Duration, Instant};
 
+use super::DriverError;
+
 /// Exponential backoff between reconnect attempts (doubling from `initial` up to `max`).
 ///
 /// A link keeps one; a request on a dropped link tries to reconnect only once the wait has
@@ -46,6 +48,29 @@ impl Backoff {
     pub fn succeeded(&mut self) {
         self.wait = self.initial;
         self.not_before = None;
+    }
+}
+
+impl Backoff {
+    /// Opens a link with `open` if the backoff allows it now; otherwise fails at once with
+    /// [`DriverError::Disconnected`] saying when `link` is tried again. Records the outcome.
+    pub fn attempt<T>(
+        &mut self,
+        link: &str,
+        open: impl FnOnce() -> Result<T, DriverError>,
+    ) -> Result<T, DriverError> {
+        if let Err(left) = self.ready() {
+            return Err(DriverError::disconnected(
+                link,
+                format!("reconnecting in {} ms", left.as_millis()),
+            ));
+        }
+        let result = open();
+        match &result {
+            Ok(_) => self.succeeded(),
+            Err(_) => self.failed(),
+        }
+        result
     }
 }
 

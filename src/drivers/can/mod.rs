@@ -100,22 +100,8 @@ impl CanLink {
 
     fn transport(&mut self) -> Result<&mut Box<dyn CanTransport>, DriverError> {
         if self.transport.is_none() {
-            if let Err(left) = self.backoff.ready() {
-                return Err(DriverError::disconnected(
-                    self.name.clone(),
-                    format!("reopening in {} ms", left.as_millis()),
-                ));
-            }
-            match (self.open)() {
-                Ok(t) => {
-                    self.backoff.succeeded();
-                    self.transport = Some(t);
-                }
-                Err(e) => {
-                    self.backoff.failed();
-                    return Err(e);
-                }
-            }
+            let transport = self.backoff.attempt(&self.name, &self.open)?;
+            self.transport = Some(transport);
         }
         self.transport
             .as_mut()

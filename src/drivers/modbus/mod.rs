@@ -130,24 +130,13 @@ impl ModbusLink {
         if let Some(connection) = self.connection.take() {
             return Ok(connection);
         }
-        if let Err(left) = self.backoff.ready() {
-            return Err(DriverError::disconnected(
-                self.transport.to_string(),
-                format!("reconnecting in {} ms", left.as_millis()),
-            ));
-        }
         let connect = self.transport.connect(self.unit, self.timeout, self.resync);
-        match self.runtime.block_on(connect) {
-            Ok(connection) => {
-                self.backoff.succeeded();
-                self.resync = None;
-                Ok(connection)
-            }
-            Err(e) => {
-                self.backoff.failed();
-                Err(e)
-            }
-        }
+        let runtime = &self.runtime;
+        let connection = self
+            .backoff
+            .attempt(&self.transport.to_string(), || runtime.block_on(connect))?;
+        self.resync = None;
+        Ok(connection)
     }
 
     fn call(&mut self, op: Op) -> Result<Vec<u16>, DriverError> {

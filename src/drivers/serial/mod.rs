@@ -56,22 +56,9 @@ impl SerialLink {
 
     fn io(&mut self) -> Result<&mut LineIo<TTYPort>, DriverError> {
         if self.io.is_none() {
-            if let Err(left) = self.backoff.ready() {
-                return Err(DriverError::disconnected(
-                    self.port.clone(),
-                    format!("reopening in {} ms", left.as_millis()),
-                ));
-            }
-            match open(&self.port, self.baud, self.framing) {
-                Ok(io) => {
-                    self.backoff.succeeded();
-                    self.io = Some(io);
-                }
-                Err(e) => {
-                    self.backoff.failed();
-                    return Err(e);
-                }
-            }
+            let (port, baud, framing) = (self.port.clone(), self.baud, self.framing);
+            let io = self.backoff.attempt(&port, || open(&port, baud, framing))?;
+            self.io = Some(io);
         }
         self.io
             .as_mut()
