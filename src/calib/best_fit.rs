@@ -1,0 +1,273 @@
+//! Best-fit (path calibration, the paper's eq. 2): the rigid motion `delta` that moves
+//! nominal points onto measured ones, `measured[i] ≈ delta * nominal[i]`, minimising the sum
+//! of squared distances (closed form: the SVD of the cross-covariance, with the reflection
+//! removed; Kabsch / Arun et al.).
+//!
+//! [`delta`] reads each pair once: one streaming pass accumulates the sums of both point
+//! sets and their cross products, relative to a shift near the centroids (so that centring
+//! loses no digits when the part is far from the base origin), in blocks whose partial sums
+//! are added up at the end (so that a million pairs lose no digits either). No 3xN matrix
+//! is ever built. The residuals need the motion, so they take a second pass, in [`fit`].
+
+use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
+
+use super::fit::{Builder, FrameFit, check_finite};
+use super::limits::DEGENERATE_MM;
+use super::{CalibError, Degeneracy, Method, Touch};
+
+/// Pairs per block of partial sums.
+const BLOCK: usize = 512;
+
+/// Pairs sampled to estimate the centroids used as the shift.
+const SAMPLES: usize = 64;
+
+/// The rigid motion of a best fit and the figure of its geometry.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BestFit {
+    /// `delta`: maps nominal points (base coordinates) to measured ones.
+    pub delta: Isometry3<f64>,
+    /// The singular values of the cross-covariance, largest first (mm²).
+    pub singular_values: [f64; 3],
+    /// The lever arm of the points for rotations about their weakest axis (mm): the root of
+    /// the sum of the two smaller principal values of the nominal points.
+    pub lever: f64,
+}
+
+/// Sums over the pairs, relative to the shifts.
+#[derive(Debug, Clone, Copy, Default)]
+struct Sums {
+    a: [f64; 3],
+    b: [f64; 3],
+    ab: [f64; 9],
+}
+
+impl Sums {
+    fn add(&mut self, other: &Sums) {
+        for k in 0..3 {
+            self.a[k] += other.a[k];
+            self.b[k] += other.b[k];
+        }
+        for k in 0..9 {
+            self.ab[k] += other.ab[k];
+        }
+    }
+
+    /// Sums of one block, in one pass, with independent scalar accumulators.
+    fn of_block(
+        nominal: &[Point3<f64>],
+        measured: &[Point3<f64>],
+        sa: &[f64; 3],
+        sb: &[f64; 3],
+    ) -> Sums {
+        let mut s = Sums::default();
+        for (n, m) in nominal.iter().zip(measured) {
+            let (ax, ay, az) = (n.x - sa[0], n.y - sa[1], n.z - sa[2]);
+            let (bx, by, bz) = (m.x - sb[0], m.y - sb[1], m.z - sb[2]);
+            s.a[0] += ax;
+            s.a[1] += ay;
+            s.a[2] += az;
+            s.b[0] += bx;
+            s.b[1] += by;
+            s.b[2] += bz;
+            s.ab[0] += ax * bx;
+            s.ab[1] += ax * by;
+            s.ab[2] += ax * bz;
+            s.ab[3] += ay * bx;
+            s.ab[4] += ay * by;
+            s.ab[5] += ay * bz;
+            s.ab[6] += az * bx;
+            s.ab[7] += az * by;
+            s.ab[8] += az * bz;
+        }
+        s
+    }
+
+    fn is_finite(&self) -> bool {
+        self.a
+            .iter()
+            .chain(&self.b)
+            .chain(&self.ab)
+            .all(|v| v.is_finite())
+    }
+}
+
+/// The mean of a strided sample of the points: a shift close to their centroid.
+fn sample_mean(points: &[Point3<f64>]) -> [f64; 3] {
+    let step = (points.len() / SAMPLES).max(1);
+    let (sum, count) = points
+        .iter()
+        .step_by(step)
+        .fold((Vector3::zeros(), 0usize), |(s, c), p| {
+            (s + p.coords, c + 1)
+        });
+    let mean = sum / count.max(1) as f64;
+    [mean.x, mean.y, mean.z]
+}
+
+/// The rigid motion that best maps `nominal[i]` onto `measured[i]` (least squares).
+///
+/// Fails when the lists differ in length, have fewer than 3 pairs, hold a non-finite
+/// coordinate, or when the points are coincident or collinear (a line leaves the rotation
+/// about it free). Planar points are fine.
+pub fn delta(nominal: &[Point3<f64>], measured: &[Point3<f64>]) -> Result<BestFit, CalibError> {
+    if nominal.len() != measured.len() {
+        return Err(CalibError::LengthMismatch {
+            nominal: nominal.len(),
+            measured: measured.len(),
+        });
+    }
+    let spec = &Method::BestFit.roles()[0];
+    if nominal.len() < spec.min_points {
+        return Err(CalibError::TooFewPoints {
+            at: Touch::role(spec.name),
+            method: Method::BestFit,
+            found: nominal.len(),
+            min: spec.min_points,
+            hint: spec.hint,
+        });
+    }
+    let n = nominal.len() as f64;
+    let (sa, sb) = (sample_mean(nominal), sample_mean(measured));
+    let mut sums = Sums::default();
+    for (cn, cm) in nominal.chunks(BLOCK).zip(measured.chunks(BLOCK)) {
+        sums.add(&Sums::of_block(cn, cm, &sa, &sb));
+    }
+    if !sums.is_finite() || !sa.iter().chain(&sb).all(|v| v.is_finite()) {
+        return Err(first_non_finite(nominal, measured));
+    }
+
+    let mean_a = Vector3::from(sums.a) / n;
+    let mean_b = Vector3::from(sums.b) / n;
+    // Row-major Σ a bᵀ, centred: H = Σ (a - ā)(b - b̄)ᵀ.
+    let h = Matrix3::from_row_slice(&sums.ab) - mean_a * mean_b.transpose() * n;
+    let svd = h.svd(true, true);
+    let (Some(u), Some(v_t)) = (svd.u, svd.v_t) else {
+        return Err(collinear(0.0));
+    };
+    let s = svd.singular_values;
+    let values = [s[0], s[1], s[2]];
+    if (s[0] / n).sqrt() < DEGENERATE_MM {
+        return Err(CalibError::degenerate(
+            Touch::role("points"),
+            Degeneracy::Coincident,
+            "the best-fit points are all one point: touch points spread over the whole part",
+        ));
+    }
+    if (s[1] / n).sqrt() < DEGENERATE_MM {
+        return Err(collinear((s[1] / n).sqrt()));
+    }
+    let v = v_t.transpose();
+    let mut d = Matrix3::identity();
+    if (v * u.transpose()).determinant() < 0.0 {
+        d[(2, 2)] = -1.0;
+    }
+    let r = Rotation3::from_matrix_unchecked(v * d * u.transpose());
+    let rotation = UnitQuaternion::from_rotation_matrix(&r);
+    let mean_nominal = Vector3::from(sa) + mean_a;
+    let mean_measured = Vector3::from(sb) + mean_b;
+    let t = mean_measured - rotation * mean_nominal;
+    Ok(BestFit {
+        delta: Isometry3::from_parts(Translation3::from(t), rotation),
+        singular_values: values,
+        lever: (s[1] + s[2]).sqrt(),
+    })
+}
+
+fn collinear(rms: f64) -> CalibError {
+    CalibError::degenerate(
+        Touch::role("points"),
+        Degeneracy::Collinear,
+        format!(
+            "the best-fit points lie on one line ({rms:.4} mm off it), which leaves the turn \
+             about that line free: add points well off the line"
+        ),
+    )
+}
+
+/// The error naming the first non-finite coordinate (only looked for once the sums say
+/// there is one, so the fast path pays nothing).
+fn first_non_finite(nominal: &[Point3<f64>], measured: &[Point3<f64>]) -> CalibError {
+    for (i, (a, b)) in nominal.iter().zip(measured).enumerate() {
+        if let Err(err) = check_finite("points", i, a) {
+            return err.on(super::Side::Nominal);
+        }
+        if let Err(err) = check_finite("points", i, b) {
+            return err.on(super::Side::Measured);
+        }
+    }
+    CalibError::NotFinite {
+        at: Touch::role("points"),
+        axis: "sum".to_string(),
+        value: f64::INFINITY,
+    }
+}
+
+/// The best fit with per-pair residuals, quality and warnings.
+pub fn fit(nominal: &[Point3<f64>], measured: &[Point3<f64>]) -> Result<FrameFit, CalibError> {
+    let best = delta(nominal, measured)?;
+    let mut builder = Builder::default();
+    builder.residuals(
+        "points",
+        "its nominal point moved by the best fit",
+        nominal
+            .iter()
+            .zip(measured)
+            .map(|(n, m)| (m - best.delta * n).norm()),
+    );
+    builder.lever(
+        "points",
+        "the weakest rotation",
+        best.lever,
+        None,
+        "the points are nearly on a line: add points farther off it",
+    );
+    Ok(builder.finish(best.delta))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn recovers_a_known_motion() {
+        let truth = crate::pose::from_fanuc([100.0, -20.0, 5.0, 1.0, -2.0, 30.0]);
+        let nominal: Vec<_> = (0..10)
+            .map(|i| {
+                Point3::new(
+                    i as f64 * 37.0 % 200.0,
+                    (i * i) as f64 * 3.0,
+                    (i % 3) as f64 * 40.0,
+                )
+            })
+            .collect();
+        let measured: Vec<_> = nominal.iter().map(|p| truth * p).collect();
+        let best = delta(&nominal, &measured).unwrap();
+        assert!(
+            (best.delta.to_homogeneous() - truth.to_homogeneous())
+                .abs()
+                .max()
+                < 1e-12
+        );
+    }
+
+    #[test]
+    fn collinear_and_mismatched_lists_are_errors() {
+        let line: Vec<_> = (0..5)
+            .map(|i| Point3::new(i as f64 * 10.0, 0.0, 0.0))
+            .collect();
+        assert!(matches!(
+            delta(&line, &line),
+            Err(CalibError::Degenerate {
+                kind: Degeneracy::Collinear,
+                ..
+            })
+        ));
+        assert!(matches!(
+            delta(&line, &line[..4]),
+            Err(CalibError::LengthMismatch {
+                nominal: 5,
+                measured: 4
+            })
+        ));
+    }
+}

@@ -1,0 +1,299 @@
+//! 3-2-1 (orthogonal planes): a frame from three faces of the part, touched anywhere on
+//! each face; the touches need not correspond to any nominal points.
+//!
+//! - Plane 1 (3+ touches) is fitted by least squares; its normal is Z.
+//! - Plane 2 (2+ touches) is the plane square to plane 1 nearest to its touches: the line
+//!   fitted to the touches seen along Z gives the face's direction; its normal is X.
+//! - Plane 3 (1+ touches) is the plane square to both, through the mean of its touches.
+//! - The origin is the point common to the three planes; Y = Z × X.
+//!
+//! **Orientation rule.** Each face normal points away from the other faces' touches: Z
+//! points away from the plane_2 and plane_3 touches, X away from the plane_1 and plane_3
+//! touches. On a block (a convex corner) these are the outward normals; in a fixture corner
+//! (floor and fences) they point into the floor and fences. The rule depends only on where
+//! the faces are, never on the order or the place of the touches on a face, so touching the
+//! same faces anywhere in any order gives the same frame. Approach directions are not used:
+//! the faces themselves say which side is which, for convex and concave corners alike.
+//!
+//! Where plane 2 or plane 3 has 3+ touches off a line, the face is also fitted freely to
+//! report its angle to the others (quality, warnings); a face within 30° of parallel to an
+//! earlier one is an error (touches on the wrong face).
+
+use nalgebra::{Point3, Unit};
+
+use super::fit::{Builder, FrameFit, require};
+use super::geometry::{
+    Plane, Shape, away_from, centroid, face_angle_deg, fit_line, fit_plane, frame_from_xz,
+    intersect_planes, perpendicular,
+};
+use super::limits::{ORTHOGONAL_WARN_DEG, PARALLEL_ERROR_DEG, SAME_FACE_MM};
+use super::solution::{FaceAngle, PlaneQuality};
+use super::{CalibError, Degeneracy, Method, Touch};
+
+/// The 3-2-1 frame of the touches (base coordinates, mm) and its quality.
+pub fn frame(
+    plane_1: &[Point3<f64>],
+    plane_2: &[Point3<f64>],
+    plane_3: &[Point3<f64>],
+) -> Result<FrameFit, CalibError> {
+    require(Method::OrthogonalPlanes, "plane_1", plane_1)?;
+    require(Method::OrthogonalPlanes, "plane_2", plane_2)?;
+    require(Method::OrthogonalPlanes, "plane_3", plane_3)?;
+    let mut builder = Builder::default();
+
+    let fit1 = fit_plane(plane_1).map_err(|shape| shape_error("plane_1", shape))?;
+    let face1 = fit1.plane;
+    check_not_on(&face1, "plane_1", plane_2, "plane_2")?;
+
+    // Plane 2: square to plane 1, so only its direction seen along Z is fitted.
+    let seen_along_z: Vec<Point3<f64>> = plane_2
+        .iter()
+        .map(|p| Point3::from(perpendicular(&p.coords, &face1.normal)))
+        .collect();
+    let line = fit_line(&seen_along_z).map_err(|shape| {
+        let Shape::Coincident { rms } = shape else {
+            return shape_error("plane_2", shape);
+        };
+        CalibError::degenerate(
+            Touch::role("plane_2"),
+            Degeneracy::Coincident,
+            format!(
+                "the plane_2 touches are one above the other along plane_1's normal ({rms:.4} mm \
+                 apart seen from plane_1): touch plane_2 at points side by side, parallel to \
+                 plane_1"
+            ),
+        )
+    })?;
+    let along = Unit::new_normalize(perpendicular(&line.direction, &face1.normal));
+    let face2 = Plane {
+        point: centroid(plane_2),
+        normal: Unit::new_normalize(face1.normal.cross(&along)),
+    };
+    check_free_face(&mut builder, "plane_2", plane_2, &[("plane_1", &face1)])?;
+
+    // Plane 3: square to both.
+    let face3 = Plane {
+        point: centroid(plane_3),
+        normal: Unit::new_normalize(face1.normal.cross(&face2.normal)),
+    };
+    check_not_on(&face1, "plane_1", plane_3, "plane_3")?;
+    check_not_on(&face2, "plane_2", plane_3, "plane_3")?;
+    check_free_face(
+        &mut builder,
+        "plane_3",
+        plane_3,
+        &[("plane_1", &face1), ("plane_2", &face2)],
+    )?;
+
+    let z_face = away_from(&face1, &[plane_2, plane_3].concat())
+        .ok_or_else(|| unoriented("plane_1", "plane_2 and plane_3"))?;
+    let x_face = away_from(&face2, &[plane_1, plane_3].concat())
+        .ok_or_else(|| unoriented("plane_2", "plane_1 and plane_3"))?;
+    let origin = intersect_planes([&face1, &face2, &face3]).ok_or_else(|| {
+        CalibError::degenerate(
+            Touch::role("plane_3"),
+            Degeneracy::Parallel,
+            "the three faces do not meet in one point",
+        )
+    })?;
+
+    builder.residuals(
+        "plane_1",
+        "plane_1",
+        plane_1.iter().map(|p| face1.signed_distance(p).abs()),
+    );
+    builder.residuals(
+        "plane_2",
+        "plane_2 (square to plane_1)",
+        plane_2.iter().map(|p| face2.signed_distance(p).abs()),
+    );
+    builder.residuals(
+        "plane_3",
+        "plane_3 (square to plane_1 and plane_2)",
+        plane_3.iter().map(|p| face3.signed_distance(p).abs()),
+    );
+    for (role, face, points) in [
+        ("plane_1", &face1, plane_1),
+        ("plane_2", &face2, plane_2),
+        ("plane_3", &face3, plane_3),
+    ] {
+        builder.quality.planes.push(PlaneQuality {
+            role: role.to_string(),
+            points: points.len(),
+            flatness: face.flatness(points),
+        });
+    }
+    builder.lever(
+        "plane_1",
+        "Z, the tilt of plane_1",
+        fit1.lever(),
+        None,
+        "spread the plane_1 touches farther apart over the face (a wide triangle)",
+    );
+    builder.lever(
+        "plane_2",
+        "X, the turn about Z",
+        line.principal.values[0],
+        None,
+        "touch plane_2 farther apart along the face",
+    );
+    builder.quality.orientation = vec![
+        "Z: normal of plane_1, away from the plane_2 and plane_3 touches".to_string(),
+        "X: normal of plane_2 (square to plane_1), away from the plane_1 and plane_3 touches"
+            .to_string(),
+        "Y = Z × X; origin where the three faces meet".to_string(),
+    ];
+    Ok(builder.finish(frame_from_xz(&origin, &x_face.normal, &z_face.normal)))
+}
+
+/// The error for a role whose touches are coincident or collinear.
+fn shape_error(role: &str, shape: Shape) -> CalibError {
+    match shape {
+        Shape::Coincident { rms } => CalibError::degenerate(
+            Touch::role(role),
+            Degeneracy::Coincident,
+            format!(
+                "the {role} touches are all one point ({rms:.4} mm apart): spread them over the face"
+            ),
+        ),
+        Shape::Collinear { rms } => CalibError::degenerate(
+            Touch::role(role),
+            Degeneracy::Collinear,
+            format!(
+                "the {role} touches lie on one line ({rms:.4} mm off it): add a touch well off \
+                 that line"
+            ),
+        ),
+    }
+}
+
+/// The error for a face whose normal cannot be given a direction.
+fn unoriented(role: &str, others: &str) -> CalibError {
+    CalibError::degenerate(
+        Touch::role(role),
+        Degeneracy::Unoriented,
+        format!(
+            "cannot tell the outside of {role}: the {others} touches lie on it (on average); \
+             touch the other faces away from {role}'s edge"
+        ),
+    )
+}
+
+/// Fails when every touch of `role` lies on the earlier face `face`: they were taken on it.
+fn check_not_on(
+    face: &Plane,
+    face_role: &str,
+    points: &[Point3<f64>],
+    role: &str,
+) -> Result<(), CalibError> {
+    let farthest = points
+        .iter()
+        .map(|p| face.signed_distance(p).abs())
+        .fold(0.0, f64::max);
+    if farthest < SAME_FACE_MM {
+        return Err(CalibError::degenerate(
+            Touch::role(role),
+            Degeneracy::Parallel,
+            format!(
+                "the {role} touches lie on {face_role} (all within {farthest:.3} mm of it): touch \
+                 {role} on its own face, across {face_role}"
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Where `role` has 3+ touches off a line, fits its face freely and checks its angle to each
+/// earlier face: near-parallel is an error, off-square a warning; the angles go to quality.
+fn check_free_face(
+    builder: &mut Builder,
+    role: &str,
+    points: &[Point3<f64>],
+    earlier: &[(&str, &Plane)],
+) -> Result<(), CalibError> {
+    if points.len() < 3 {
+        return Ok(());
+    }
+    let Ok(free) = fit_plane(points) else {
+        return Ok(());
+    };
+    for (other, face) in earlier {
+        let degrees = face_angle_deg(&free.plane.normal, &face.normal);
+        if degrees < PARALLEL_ERROR_DEG {
+            return Err(CalibError::degenerate(
+                Touch::role(role),
+                Degeneracy::Parallel,
+                format!(
+                    "{role} is parallel to {other} ({degrees:.1}° apart, should be 90°): touch \
+                     {role} on a face across {other}"
+                ),
+            ));
+        }
+        if (90.0 - degrees).abs() > ORTHOGONAL_WARN_DEG {
+            builder.warnings.push(super::solution::Warning::at(
+                role,
+                None,
+                format!(
+                    "{role} is {degrees:.2}° from {other}, not 90°: check the {role} touches, or \
+                     whether the part's faces are square"
+                ),
+            ));
+        }
+        builder.quality.face_angles.push(FaceAngle {
+            faces: [other.to_string(), role.to_string()],
+            degrees,
+        });
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector3;
+
+    fn p(x: f64, y: f64, z: f64) -> Point3<f64> {
+        Point3::new(x, y, z)
+    }
+
+    /// A block occupying x, y, z <= 0 has its corner at the origin and outward normals
+    /// +X, +Y, +Z: the frame is the identity.
+    #[test]
+    fn block_corner_gives_outward_normals() {
+        let top = [p(-10., -10., 0.), p(-200., -20., 0.), p(-50., -150., 0.)];
+        let side = [p(0., -30., -5.), p(0., -180., -8.)];
+        let end = [p(-60., 0., -7.)];
+        let fit = frame(&top, &side, &end).unwrap();
+        assert!(fit.frame.rotation.angle() < 1e-12, "{}", fit.frame);
+        assert!(fit.frame.translation.vector.norm() < 1e-12);
+    }
+
+    #[test]
+    fn fixture_corner_points_into_the_faces() {
+        let floor = [p(10., 10., 0.), p(200., 20., 0.), p(50., 150., 0.)];
+        let fence = [p(0., 30., 5.), p(0., 180., 8.)];
+        let stop = [p(60., 0., 7.)];
+        let fit = frame(&floor, &fence, &stop).unwrap();
+        let r = fit.frame.rotation.to_rotation_matrix();
+        assert!((r.matrix().column(2) + Vector3::z()).norm() < 1e-12);
+        assert!((r.matrix().column(0) + Vector3::x()).norm() < 1e-12);
+    }
+
+    #[test]
+    fn plane_2_along_plane_1_normal_is_an_error() {
+        let top = [p(-10., -10., 0.), p(-200., -20., 0.), p(-50., -150., 0.)];
+        let side = [p(0., -30., -5.), p(0., -30., -25.)];
+        let err = frame(&top, &side, &[p(-60., 0., -7.)]).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                CalibError::Degenerate {
+                    kind: Degeneracy::Coincident,
+                    ..
+                }
+            ),
+            "{err}"
+        );
+        assert!(err.to_string().contains("plane_2"), "{err}");
+    }
+}

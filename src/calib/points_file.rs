@@ -1,0 +1,542 @@
+//! The points file of `design.md`: the method, the units, the nominal part (points, a frame,
+//! or nothing) and the measured touches; read from JSON text with errors that name the file,
+//! the place (line and column) and the role.
+//!
+//! ```json
+//! {
+//!   "method": "three-point",
+//!   "units": "mm",
+//!   "nominal":  { "origin": [[0,0,0]], "x_axis": [[300,0,0]], "xy_plane": [[0,200,0]] },
+//!   "measured": { "origin": [[1.2,0.4,0.1]], "x_axis": [[301,-2.1,0.3]], "xy_plane": [[3,199,0.2]],
+//!                 "approach": { "origin": [0, 0, -1] } }
+//! }
+//! ```
+//!
+//! A roles object maps each role name to a list of `[x, y, z]` points; two keys are not
+//! roles: `approach` (per role, the tool's approach direction as a unit vector in base
+//! coordinates, which a live capture knows) and, for `tcp`, `flange_poses` (4x4 row-major
+//! matrices `base_T_flange`). Reading checks the form; [`solve`](super::solve) checks the
+//! content against the method.
+
+use std::collections::BTreeMap;
+use std::fmt;
+
+use serde::de::{self, DeserializeSeed, Deserializer, IgnoredAny, MapAccess, SeqAccess, Visitor};
+use serde::ser::{SerializeMap, Serializer};
+use serde::{Deserialize, Serialize};
+
+use super::Method;
+
+/// The units of the file's lengths; results are always in mm.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Units {
+    /// Millimetres (the default).
+    #[default]
+    Mm,
+    /// Metres.
+    M,
+}
+
+impl Units {
+    /// Millimetres per unit.
+    pub fn mm_per_unit(&self) -> f64 {
+        match self {
+            Units::Mm => 1.0,
+            Units::M => 1000.0,
+        }
+    }
+}
+
+/// The touches of one side (nominal or measured), by role.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Roles {
+    /// Role name to its points `[x, y, z]`, in touch order.
+    pub points: BTreeMap<String, Vec<[f64; 3]>>,
+    /// Role name to the tool's approach direction while touching it (unit, base coordinates).
+    pub approach: BTreeMap<String, [f64; 3]>,
+    /// `tcp`: the flange poses `base_T_flange`, 4x4 row-major.
+    pub flange_poses: Option<Vec<[[f64; 4]; 4]>>,
+}
+
+/// The key of a roles object that holds approach directions.
+pub const APPROACH_KEY: &str = "approach";
+/// The key of a roles object that holds tcp's flange poses.
+pub const FLANGE_POSES_KEY: &str = "flange_poses";
+
+/// A points file: the input of `teach-station solve`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PointsFile {
+    /// The calibration method.
+    #[serde(deserialize_with = "method_field")]
+    pub method: Method,
+    /// The units of every length in the file (default mm).
+    #[serde(default, deserialize_with = "units_field")]
+    pub units: Units,
+    /// The nominal touches (CAD points of the same roles); none means identity or
+    /// `nominal_frame`.
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "nominal_field"
+    )]
+    pub nominal: Option<Roles>,
+    /// The nominal part frame `base_T_nominal`, 4x4 row-major, instead of nominal points
+    /// (best-fit: the user frame the nominal path was programmed in, beside its points).
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "nominal_frame_field"
+    )]
+    pub nominal_frame: Option<[[f64; 4]; 4]>,
+    /// The touches on the real part.
+    #[serde(deserialize_with = "measured_field")]
+    pub measured: Roles,
+}
+
+/// What is wrong with a points file's text.
+#[derive(Debug, thiserror::Error)]
+pub enum PointsFileError {
+    /// The file cannot be read.
+    #[error("{path}: cannot read the points file: {source}")]
+    Read {
+        /// The file.
+        path: String,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// A token that Python's json module writes but JSON does not have.
+    #[error(
+        "{path}: line {line}, column {column}: `{token}` is not JSON (Python's json module writes \
+         it for {what}); write {instead}"
+    )]
+    NotJson {
+        /// The file.
+        path: String,
+        /// Line, from 1.
+        line: usize,
+        /// Column, from 1.
+        column: usize,
+        /// The token found.
+        token: String,
+        /// What Python meant by it.
+        what: &'static str,
+        /// What to write instead.
+        instead: &'static str,
+    },
+    /// The text ends inside a value.
+    #[error(
+        "{path}: the JSON ends early (truncated file?) at line {line}, column {column}: {message}"
+    )]
+    Truncated {
+        /// The file.
+        path: String,
+        /// Line, from 1.
+        line: usize,
+        /// Column.
+        column: usize,
+        /// What the parser expected.
+        message: String,
+    },
+    /// The text is not JSON.
+    #[error("{path}: invalid JSON at line {line}, column {column}: {message}")]
+    Syntax {
+        /// The file.
+        path: String,
+        /// Line, from 1.
+        line: usize,
+        /// Column, from 1.
+        column: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// The JSON is not a points file (unknown key, wrong type, unknown method, ...).
+    #[error("{path}: {message} (line {line}, column {column})")]
+    Content {
+        /// The file.
+        path: String,
+        /// Line, from 1.
+        line: usize,
+        /// Column, from 1.
+        column: usize,
+        /// What is wrong, starting with the key or role.
+        message: String,
+    },
+}
+
+impl PointsFileError {
+    /// The error for a file that cannot be read.
+    pub fn read(path: &str, source: std::io::Error) -> Self {
+        PointsFileError::Read {
+            path: path.to_string(),
+            source,
+        }
+    }
+}
+
+/// Reads a points file from its text; `path` names it in errors.
+pub fn parse(text: &str, path: &str) -> Result<PointsFile, PointsFileError> {
+    serde_json::from_str(text).map_err(|err| describe(&err, text, path))
+}
+
+/// The points file as JSON text (pretty-printed).
+pub fn to_json(file: &PointsFile) -> String {
+    serde_json::to_string_pretty(file).unwrap_or_default()
+}
+
+/// Python's non-JSON tokens: the token, what Python meant, what to write instead.
+const PYTHON_TOKENS: [(&str, &str, &str); 3] = [
+    (
+        "NaN",
+        "float('nan'), a failed measurement",
+        "a number, or leave the touch out and take it again",
+    ),
+    ("Infinity", "float('inf')", "a finite number"),
+    ("-Infinity", "float('-inf')", "a finite number"),
+];
+
+fn describe(err: &serde_json::Error, text: &str, path: &str) -> PointsFileError {
+    let (line, column) = (err.line(), err.column());
+    let message = strip_position(&err.to_string());
+    let path = path.to_string();
+    // Errors inside roles pass through `within`, which makes them data errors: look at the
+    // message and the text, not only at the category.
+    if err.classify() == serde_json::error::Category::Eof || message.contains("EOF while parsing") {
+        return PointsFileError::Truncated {
+            path,
+            line,
+            column,
+            message,
+        };
+    }
+    if let Some((token, what, instead)) = python_token(text, line, column) {
+        return PointsFileError::NotJson {
+            path,
+            line,
+            column,
+            token: token.to_string(),
+            what,
+            instead,
+        };
+    }
+    if err.classify() == serde_json::error::Category::Syntax {
+        PointsFileError::Syntax {
+            path,
+            line,
+            column,
+            message,
+        }
+    } else {
+        PointsFileError::Content {
+            path,
+            line,
+            column,
+            message,
+        }
+    }
+}
+
+/// serde_json's message without its trailing " at line L column C".
+fn strip_position(message: &str) -> String {
+    match message.rfind(" at line ") {
+        Some(i) => message[..i].to_string(),
+        None => message.to_string(),
+    }
+}
+
+/// The Python token at (or just before) the error position, if there is one.
+fn python_token(
+    text: &str,
+    line: usize,
+    column: usize,
+) -> Option<(&'static str, &'static str, &'static str)> {
+    let line_text = text.lines().nth(line.checked_sub(1)?)?;
+    let at = column.saturating_sub(1).min(line_text.len());
+    let is_token = |c: char| c.is_ascii_alphanumeric() || matches!(c, '-' | '+' | '.');
+    let before = line_text.get(..at)?;
+    let start = before
+        .char_indices()
+        .rev()
+        .take_while(|(_, c)| is_token(*c))
+        .last()
+        .map_or(at, |(i, _)| i);
+    let rest = line_text.get(start..)?;
+    let end = rest.find(|c: char| !is_token(c)).unwrap_or(rest.len());
+    let word = &rest[..end];
+    let word = word.strip_prefix('+').unwrap_or(word);
+    PYTHON_TOKENS
+        .iter()
+        .find(|(token, _, _)| token.eq_ignore_ascii_case(word))
+        .copied()
+}
+
+/// Deserialises one field, putting its name in front of any error.
+fn named<'de, D: Deserializer<'de>, T: Deserialize<'de>>(d: D, name: &str) -> Result<T, D::Error> {
+    T::deserialize(d).map_err(|err| within(name, err))
+}
+
+/// `err` with `path` in front: `path: msg`, or `path[i]: msg` when `err` names an index.
+fn within<E: de::Error>(path: &str, err: E) -> E {
+    let text = err.to_string();
+    let sep = if text.starts_with('[') { "" } else { ": " };
+    E::custom(format!("{path}{sep}{text}"))
+}
+
+fn method_field<'de, D: Deserializer<'de>>(d: D) -> Result<Method, D::Error> {
+    named(d, "method")
+}
+
+fn units_field<'de, D: Deserializer<'de>>(d: D) -> Result<Units, D::Error> {
+    named(d, "units")
+}
+
+fn nominal_frame_field<'de, D: Deserializer<'de>>(d: D) -> Result<Option<[[f64; 4]; 4]>, D::Error> {
+    named(d, "nominal_frame").map(Some)
+}
+
+fn nominal_field<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Roles>, D::Error> {
+    d.deserialize_map(RolesVisitor { side: "nominal" })
+        .map(Some)
+}
+
+fn measured_field<'de, D: Deserializer<'de>>(d: D) -> Result<Roles, D::Error> {
+    d.deserialize_map(RolesVisitor { side: "measured" })
+}
+
+impl Serialize for Roles {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let extra =
+            usize::from(!self.approach.is_empty()) + usize::from(self.flange_poses.is_some());
+        let mut map = serializer.serialize_map(Some(self.points.len() + extra))?;
+        for (role, points) in &self.points {
+            map.serialize_entry(role, points)?;
+        }
+        if !self.approach.is_empty() {
+            map.serialize_entry(APPROACH_KEY, &self.approach)?;
+        }
+        if let Some(poses) = &self.flange_poses {
+            map.serialize_entry(FLANGE_POSES_KEY, poses)?;
+        }
+        map.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for Roles {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_map(RolesVisitor { side: "roles" })
+    }
+}
+
+/// Reads a roles object, naming `side.role[index]` in errors.
+struct RolesVisitor {
+    side: &'static str,
+}
+
+impl<'de> Visitor<'de> for RolesVisitor {
+    type Value = Roles;
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "the {} roles: an object such as {{\"origin\": [[x, y, z]]}}",
+            self.side
+        )
+    }
+
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Roles, A::Error> {
+        let mut roles = Roles::default();
+        while let Some(key) = map.next_key::<String>()? {
+            let path = format!("{}.{key}", self.side);
+            match key.as_str() {
+                APPROACH_KEY => {
+                    if !roles.approach.is_empty() {
+                        return Err(de::Error::custom(format!("{path}: given twice")));
+                    }
+                    roles.approach = map.next_value_seed(ApproachSeed { path: &path })?;
+                }
+                FLANGE_POSES_KEY => {
+                    if roles.flange_poses.is_some() {
+                        return Err(de::Error::custom(format!("{path}: given twice")));
+                    }
+                    let poses = map
+                        .next_value::<Vec<[[f64; 4]; 4]>>()
+                        .map_err(|err| within(&path, err))?;
+                    roles.flange_poses = Some(poses);
+                }
+                _ => {
+                    if roles.points.contains_key(&key) {
+                        return Err(de::Error::custom(format!("{path}: given twice")));
+                    }
+                    let points = map
+                        .next_value_seed(PointList)
+                        .map_err(|err| within(&path, err))?;
+                    roles.points.insert(key, points);
+                }
+            }
+        }
+        Ok(roles)
+    }
+}
+
+/// A list of points, naming the index in errors.
+struct PointList;
+
+impl<'de> DeserializeSeed<'de> for PointList {
+    type Value = Vec<[f64; 3]>;
+
+    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<Self::Value, D::Error> {
+        d.deserialize_seq(self)
+    }
+}
+
+impl<'de> Visitor<'de> for PointList {
+    type Value = Vec<[f64; 3]>;
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("a list of points [[x, y, z], ...]")
+    }
+
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Self::Value, A::Error> {
+        let mut points = Vec::new();
+        loop {
+            let index = points.len();
+            match seq.next_element_seed(PointSeed) {
+                Ok(Some(p)) => points.push(p),
+                Ok(None) => return Ok(points),
+                Err(err) => return Err(within(&format!("[{index}]"), err)),
+            }
+        }
+    }
+}
+
+/// One point `[x, y, z]`.
+struct PointSeed;
+
+impl<'de> DeserializeSeed<'de> for PointSeed {
+    type Value = [f64; 3];
+
+    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<Self::Value, D::Error> {
+        d.deserialize_seq(self)
+    }
+}
+
+impl<'de> Visitor<'de> for PointSeed {
+    type Value = [f64; 3];
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("a point [x, y, z] of 3 numbers")
+    }
+
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Self::Value, A::Error> {
+        let mut p = [0.0; 3];
+        for (k, value) in p.iter_mut().enumerate() {
+            *value = seq
+                .next_element()?
+                .ok_or_else(|| de::Error::invalid_length(k, &self))?;
+        }
+        let mut count = 3;
+        while seq.next_element::<IgnoredAny>()?.is_some() {
+            count += 1;
+        }
+        if count > 3 {
+            return Err(de::Error::invalid_length(count, &self));
+        }
+        Ok(p)
+    }
+}
+
+/// The approach directions of a roles object: role name to `[x, y, z]`.
+struct ApproachSeed<'a> {
+    path: &'a str,
+}
+
+impl<'de> DeserializeSeed<'de> for ApproachSeed<'_> {
+    type Value = BTreeMap<String, [f64; 3]>;
+
+    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<Self::Value, D::Error> {
+        d.deserialize_map(self)
+    }
+}
+
+impl<'de> Visitor<'de> for ApproachSeed<'_> {
+    type Value = BTreeMap<String, [f64; 3]>;
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{}: an object of role name to direction, such as {{\"circle\": [0, 0, -1]}}",
+            self.path
+        )
+    }
+
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
+        let mut out = BTreeMap::new();
+        while let Some(role) = map.next_key::<String>()? {
+            let path = format!("{}.{role}", self.path);
+            let v = map
+                .next_value_seed(PointSeed)
+                .map_err(|err| within(&path, err))?;
+            if out.insert(role, v).is_some() {
+                return Err(de::Error::custom(format!("{path}: given twice")));
+            }
+        }
+        Ok(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const GOOD: &str = r#"{
+  "method": "three-point",
+  "units": "mm",
+  "nominal":  { "origin": [[0,0,0]], "x_axis": [[300,0,0]], "xy_plane": [[0,200,0]] },
+  "measured": { "origin": [[1.2,0.4,0.1]], "x_axis": [[301,-2.1,0.3]], "xy_plane": [[3,199,0.2]],
+                "approach": { "origin": [0, 0, -1] } }
+}"#;
+
+    #[test]
+    fn reads_the_design_example_and_writes_it_back() {
+        let file = parse(GOOD, "p.json").unwrap();
+        assert_eq!(file.method, Method::ThreePoint);
+        assert_eq!(file.measured.points["x_axis"], vec![[301.0, -2.1, 0.3]]);
+        assert_eq!(file.measured.approach["origin"], [0.0, 0.0, -1.0]);
+        let back = parse(&to_json(&file), "again.json").unwrap();
+        assert_eq!(back, file);
+    }
+
+    fn error(text: &str) -> String {
+        parse(text, "p.json").unwrap_err().to_string()
+    }
+
+    #[test]
+    fn python_tokens_are_explained() {
+        let e = error(&GOOD.replace("301,", "NaN,"));
+        assert!(e.starts_with("p.json: line 5, column"), "{e}");
+        assert!(
+            e.contains("`NaN` is not JSON") && e.contains("write a number"),
+            "{e}"
+        );
+        let e = error(&GOOD.replace("-2.1", "-Infinity"));
+        assert!(e.contains("`-Infinity` is not JSON"), "{e}");
+        let e = error(&GOOD.replace("-2.1", "Infinity"));
+        assert!(e.contains("`Infinity` is not JSON"), "{e}");
+    }
+
+    #[test]
+    fn structural_errors_name_the_place() {
+        let e = error(&GOOD.replace("[301,-2.1,0.3]", "[301,-2.1]"));
+        assert!(e.contains("measured.x_axis[0]: invalid length 2"), "{e}");
+        assert!(e.contains("line 5"), "{e}");
+        let e = error(&GOOD.replace("\"units\"", "\"unit\""));
+        assert!(e.contains("unknown field `unit`"), "{e}");
+        let e = error(&GOOD.replace("three-point", "five-point"));
+        assert!(e.contains("method: unknown variant `five-point`"), "{e}");
+        let e = error(&GOOD[..GOOD.len() - 20]);
+        assert!(e.contains("ends early"), "{e}");
+        let e = error(&GOOD.replace("\"units\": \"mm\"", "\"units\": \"inch\""));
+        assert!(e.contains("units: unknown variant `inch`"), "{e}");
+    }
+}
