@@ -1,3 +1,97 @@
-//! Benchmarks of `calib` (not written yet).
+//! Benchmarks of the calibration core: best-fit on a million pairs, and each small method on
+//! a typical touch set. `cargo bench --bench calib -- --warm-up-time 1 --measurement-time 3`.
 
-fn main() {}
+use std::hint::black_box;
+
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use nalgebra::{Isometry3, Point3, Translation3, Vector3};
+use rand::rngs::StdRng;
+use rand::{Rng, SeedableRng};
+use teach_station::calib::{
+    best_fit, circle_datum, four_point, orthogonal_planes, tcp, three_point,
+};
+use teach_station::pose::from_fanuc;
+
+fn p(x: f64, y: f64, z: f64) -> Point3<f64> {
+    Point3::new(x, y, z)
+}
+
+/// The placement of the part in every bench: far from the base origin, turned.
+fn placement() -> Isometry3<f64> {
+    from_fanuc([812.0, -243.0, 157.0, 1.3, -0.7, 31.0])
+}
+
+fn best_fit_bench(c: &mut Criterion) {
+    let n = 1_000_000;
+    let mut rng = StdRng::seed_from_u64(1);
+    let truth = from_fanuc([1.2, -0.8, 0.3, 0.3, -0.2, 0.5]);
+    let nominal: Vec<Point3<f64>> = (0..n)
+        .map(|_| {
+            placement()
+                * p(
+                    rng.random_range(0.0..800.0),
+                    rng.random_range(0.0..600.0),
+                    rng.random_range(-200.0..0.0),
+                )
+        })
+        .collect();
+    let measured: Vec<Point3<f64>> = nominal
+        .iter()
+        .map(|q| truth * q + Vector3::from_fn(|_, _| rng.random_range(-0.05..0.05)))
+        .collect();
+    let mut group = c.benchmark_group("best_fit");
+    group.throughput(Throughput::Bytes((2 * n * 24) as u64));
+    group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
+        b.iter(|| best_fit::delta(black_box(&nominal), black_box(&measured)).unwrap())
+    });
+    group.finish();
+}
+
+fn small_methods(c: &mut Criterion) {
+    let t = placement();
+    let on = |pts: &[Point3<f64>]| pts.iter().map(|q| t * q).collect::<Vec<_>>();
+
+    let origin = on(&[p(0., 0., 0.)]);
+    let x_axis = on(&[p(400., 0., 0.)]);
+    let xy_plane = on(&[p(50., 300., 0.)]);
+    c.bench_function("three_point", |b| {
+        b.iter(|| three_point::frame(black_box(&origin), &x_axis, &xy_plane).unwrap())
+    });
+
+    let corner = on(&[p(120., 80., -25.)]);
+    c.bench_function("four_point", |b| {
+        b.iter(|| four_point::frame(black_box(&origin), &x_axis, &xy_plane, &corner).unwrap())
+    });
+
+    let plane_1 = on(&[p(-50., -50., 0.), p(-350., -60., 0.), p(-200., -250., 0.)]);
+    let plane_2 = on(&[p(0., -40., -30.), p(0., -260., -35.)]);
+    let plane_3 = on(&[p(-150., 0., -40.)]);
+    c.bench_function("orthogonal_planes", |b| {
+        b.iter(|| orthogonal_planes::frame(black_box(&plane_1), &plane_2, &plane_3).unwrap())
+    });
+
+    let circle = on(&[0.3f64, 1.9, 3.4, 4.9].map(|a| p(60. * a.cos(), 60. * a.sin(), 0.)));
+    let feature = on(&[p(200., 0., 0.)]);
+    c.bench_function("circle_datum", |b| {
+        b.iter(|| circle_datum::frame(black_box(&circle), &feature, None).unwrap())
+    });
+
+    let tool = Vector3::new(2.5, -1.2, 185.0);
+    let fixed = p(900., 150., 300.);
+    let poses: Vec<Isometry3<f64>> = [
+        [180., 0., 0.],
+        [150., 10., 20.],
+        [200., -25., -10.],
+        [170., 30., 60.],
+    ]
+    .iter()
+    .map(|[w, pp, r]| {
+        let rotation = from_fanuc([0., 0., 0., *w, *pp, *r]).rotation;
+        Isometry3::from_parts(Translation3::from(fixed.coords - rotation * tool), rotation)
+    })
+    .collect();
+    c.bench_function("tcp", |b| b.iter(|| tcp::tool(black_box(&poses)).unwrap()));
+}
+
+criterion_group!(benches, best_fit_bench, small_methods);
+criterion_main!(benches);

@@ -3,11 +3,12 @@
 //! of squared distances (closed form: the SVD of the cross-covariance, with the reflection
 //! removed; Kabsch / Arun et al.).
 //!
-//! [`delta`] reads each pair once: one streaming pass accumulates the sums of both point
-//! sets and their cross products, relative to a shift near the centroids (so that centring
-//! loses no digits when the part is far from the base origin), in blocks whose partial sums
-//! are added up at the end (so that a million pairs lose no digits either). No 3xN matrix
-//! is ever built. The residuals need the motion, so they take a second pass, in [`fit`].
+//! [`delta`] reads each pair from memory once: one streaming pass accumulates the sums of
+//! both point sets and their cross products, relative to a shift near the centroids (so
+//! that centring loses no digits when the part is far from the base origin), in blocks of
+//! 512 pairs whose partial sums are added up at the end (so that a million pairs lose no
+//! digits either). No 3xN matrix is ever built. The residuals need the motion, so they
+//! take a second pass, in [`fit`].
 
 use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
@@ -52,33 +53,47 @@ impl Sums {
         }
     }
 
-    /// Sums of one block, in one pass, with independent scalar accumulators.
+    /// Sums of one block. The block is swept twice while it sits in the L1 cache (memory is
+    /// still read once): the first sweep takes the coordinate sums and the diagonal
+    /// products, the second the off-diagonal ones, so that each sweep's accumulators fit
+    /// in registers (one sweep with all 15 spills and runs half as fast).
     fn of_block(
         nominal: &[Point3<f64>],
         measured: &[Point3<f64>],
         sa: &[f64; 3],
         sb: &[f64; 3],
     ) -> Sums {
+        let shifted = |n: &Point3<f64>, m: &Point3<f64>| {
+            (
+                [n.x - sa[0], n.y - sa[1], n.z - sa[2]],
+                [m.x - sb[0], m.y - sb[1], m.z - sb[2]],
+            )
+        };
         let mut s = Sums::default();
+        let (mut xx, mut yy, mut zz) = (0.0, 0.0, 0.0);
         for (n, m) in nominal.iter().zip(measured) {
-            let (ax, ay, az) = (n.x - sa[0], n.y - sa[1], n.z - sa[2]);
-            let (bx, by, bz) = (m.x - sb[0], m.y - sb[1], m.z - sb[2]);
+            let ([ax, ay, az], [bx, by, bz]) = shifted(n, m);
             s.a[0] += ax;
             s.a[1] += ay;
             s.a[2] += az;
             s.b[0] += bx;
             s.b[1] += by;
             s.b[2] += bz;
-            s.ab[0] += ax * bx;
-            s.ab[1] += ax * by;
-            s.ab[2] += ax * bz;
-            s.ab[3] += ay * bx;
-            s.ab[4] += ay * by;
-            s.ab[5] += ay * bz;
-            s.ab[6] += az * bx;
-            s.ab[7] += az * by;
-            s.ab[8] += az * bz;
+            xx += ax * bx;
+            yy += ay * by;
+            zz += az * bz;
         }
+        let (mut xy, mut xz, mut yx, mut yz, mut zx, mut zy) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        for (n, m) in nominal.iter().zip(measured) {
+            let ([ax, ay, az], [bx, by, bz]) = shifted(n, m);
+            xy += ax * by;
+            xz += ax * bz;
+            yx += ay * bx;
+            yz += ay * bz;
+            zx += az * bx;
+            zy += az * by;
+        }
+        s.ab = [xx, xy, xz, yx, yy, yz, zx, zy, zz];
         s
     }
 

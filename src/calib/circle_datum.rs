@@ -131,7 +131,10 @@ fn orient_normal(
 ) -> (Unit<Vector3<f64>>, NormalRule) {
     if let Some(approach) = approach {
         let cos = plane.normal.dot(approach);
-        let tilt = cos.abs().asin().to_degrees();
+        let tilt = cos
+            .abs()
+            .atan2(plane.normal.cross(approach).norm())
+            .to_degrees();
         if tilt >= APPROACH_MIN_TILT_DEG {
             let z = if cos > 0.0 {
                 -plane.normal
