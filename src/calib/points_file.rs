@@ -99,17 +99,18 @@ pub struct PointsFile {
 #[derive(Debug, thiserror::Error)]
 pub enum PointsFileError {
     /// The file cannot be read.
-    #[error("{path}: cannot read the points file: {source}")]
+    #[error("{path}: cannot read the points file: {cause}")]
     Read {
         /// The file.
         path: String,
         /// Why.
-        source: std::io::Error,
+        cause: std::io::Error,
     },
     /// A token that Python's json module writes but JSON does not have.
     #[error(
-        "{path}: line {line}, column {column}: `{token}` is not JSON (Python's json module writes \
-         it for {what}); write {instead}"
+        "{path}: line {line}, column {column}{}: `{token}` is not JSON (Python's json module \
+         writes it for {what}); write {instead}",
+        place_suffix(.place)
     )]
     NotJson {
         /// The file.
@@ -124,6 +125,8 @@ pub enum PointsFileError {
         what: &'static str,
         /// What to write instead.
         instead: &'static str,
+        /// The key or role where it is (`measured.x_axis[0]`), when known.
+        place: Option<String>,
     },
     /// The text ends inside a value.
     #[error(
@@ -138,9 +141,14 @@ pub enum PointsFileError {
         column: usize,
         /// What the parser expected.
         message: String,
+        /// The key or role where it ends, when known.
+        place: Option<String>,
     },
     /// The text is not JSON.
-    #[error("{path}: invalid JSON at line {line}, column {column}: {message}")]
+    #[error(
+        "{path}: invalid JSON at line {line}, column {column}{}: {message}",
+        place_suffix(.place)
+    )]
     Syntax {
         /// The file.
         path: String,
@@ -150,6 +158,8 @@ pub enum PointsFileError {
         column: usize,
         /// What is wrong.
         message: String,
+        /// The key or role where it is, when known.
+        place: Option<String>,
     },
     /// The JSON is not a points file (unknown key, wrong type, unknown method, ...).
     #[error("{path}: {message} (line {line}, column {column})")]
@@ -167,17 +177,48 @@ pub enum PointsFileError {
 
 impl PointsFileError {
     /// The error for a file that cannot be read.
-    pub fn read(path: &str, source: std::io::Error) -> Self {
+    pub fn read(path: &str, cause: std::io::Error) -> Self {
         PointsFileError::Read {
             path: path.to_string(),
-            source,
+            cause,
         }
     }
 }
 
 /// Reads a points file from its text; `path` names it in errors.
+///
+/// The text is first checked to be JSON at all (so that a syntax error is reported as one,
+/// with its line and column), then read as a points file (errors name the key or role).
 pub fn parse(text: &str, path: &str) -> Result<PointsFile, PointsFileError> {
-    serde_json::from_str(text).map_err(|err| describe(&err, text, path))
+    if let Err(syntax) = serde_json::from_str::<IgnoredAny>(text) {
+        // Reading as a points file stops at the same place and knows its key or role.
+        let place = serde_json::from_str::<PointsFile>(text)
+            .err()
+            .and_then(|typed| place_of(&typed, &syntax));
+        return Err(describe(&syntax, text, path, place));
+    }
+    serde_json::from_str(text).map_err(|err| describe(&err, text, path, None))
+}
+
+/// The key or role that `typed` (an error at the same place as `syntax`, with the path in
+/// front of the same message) names.
+fn place_of(typed: &serde_json::Error, syntax: &serde_json::Error) -> Option<String> {
+    if (typed.line(), typed.column()) != (syntax.line(), syntax.column()) {
+        return None;
+    }
+    let (typed, syntax) = (
+        strip_position(&typed.to_string()),
+        strip_position(&syntax.to_string()),
+    );
+    let prefix = typed.strip_suffix(&syntax)?.strip_suffix(": ")?;
+    (!prefix.is_empty()).then(|| prefix.to_string())
+}
+
+fn place_suffix(place: &Option<String>) -> String {
+    place
+        .as_ref()
+        .map(|p| format!(" ({p})"))
+        .unwrap_or_default()
 }
 
 /// The points file as JSON text (pretty-printed).
@@ -196,18 +237,22 @@ const PYTHON_TOKENS: [(&str, &str, &str); 3] = [
     ("-Infinity", "float('-inf')", "a finite number"),
 ];
 
-fn describe(err: &serde_json::Error, text: &str, path: &str) -> PointsFileError {
+fn describe(
+    err: &serde_json::Error,
+    text: &str,
+    path: &str,
+    place: Option<String>,
+) -> PointsFileError {
     let (line, column) = (err.line(), err.column());
     let message = strip_position(&err.to_string());
     let path = path.to_string();
-    // Errors inside roles pass through `within`, which makes them data errors: look at the
-    // message and the text, not only at the category.
-    if err.classify() == serde_json::error::Category::Eof || message.contains("EOF while parsing") {
+    if err.classify() == serde_json::error::Category::Eof {
         return PointsFileError::Truncated {
             path,
             line,
             column,
             message,
+            place,
         };
     }
     if let Some((token, what, instead)) = python_token(text, line, column) {
@@ -218,6 +263,7 @@ fn describe(err: &serde_json::Error, text: &str, path: &str) -> PointsFileError 
             token: token.to_string(),
             what,
             instead,
+            place,
         };
     }
     if err.classify() == serde_json::error::Category::Syntax {
@@ -226,6 +272,7 @@ fn describe(err: &serde_json::Error, text: &str, path: &str) -> PointsFileError 
             line,
             column,
             message,
+            place,
         }
     } else {
         PointsFileError::Content {
