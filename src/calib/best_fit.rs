@@ -12,7 +12,7 @@
 
 use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
-use super::fit::{Builder, FrameFit, check_finite};
+use super::fit::{Builder, FrameFit, check_finite, require_count};
 use super::limits::DEGENERATE_MM;
 use super::{CalibError, Degeneracy, Method, Touch};
 
@@ -131,16 +131,7 @@ pub fn delta(nominal: &[Point3<f64>], measured: &[Point3<f64>]) -> Result<BestFi
             measured: measured.len(),
         });
     }
-    let spec = &Method::BestFit.roles()[0];
-    if nominal.len() < spec.min_points {
-        return Err(CalibError::TooFewPoints {
-            at: Touch::role(spec.name),
-            method: Method::BestFit,
-            found: nominal.len(),
-            min: spec.min_points,
-            hint: spec.hint,
-        });
-    }
+    require_count(Method::BestFit, "points", nominal.len())?;
     let n = nominal.len() as f64;
     let (sa, sb) = (sample_mean(nominal), sample_mean(measured));
     let mut sums = Sums::default();

@@ -17,10 +17,8 @@
 
 use nalgebra::{Point3, Unit, Vector3};
 
-use super::fit::{Builder, FrameFit, require};
-use super::geometry::{
-    NormalRule, Shape, default_normal, fit_circle, frame_from_xz, perpendicular,
-};
+use super::fit::{Builder, FrameFit, require, shape_error};
+use super::geometry::{NormalRule, default_normal, fit_circle, frame_from_xz, perpendicular};
 use super::limits::{APPROACH_MIN_TILT_DEG, DEGENERATE_MM, MIN_ARC_DEG};
 use super::solution::{CircleQuality, PlaneQuality, Warning};
 use super::{CalibError, Degeneracy, Method, Touch};
@@ -38,23 +36,11 @@ pub fn frame(
     require(Method::CircleDatum, "feature", feature)?;
     let mut builder = Builder::default();
     let fit = fit_circle(circle).map_err(|shape| {
-        let (kind, message) = match shape {
-            Shape::Coincident { rms } => (
-                Degeneracy::Coincident,
-                format!(
-                    "the circle touches are all one point ({rms:.4} mm apart): touch 3 or more \
-                     points spread around the circle"
-                ),
-            ),
-            Shape::Collinear { rms } => (
-                Degeneracy::Collinear,
-                format!(
-                    "the circle touches lie on one line ({rms:.4} mm off it): touch 3 or more \
-                     points spread around the circle"
-                ),
-            ),
-        };
-        CalibError::degenerate(Touch::role("circle"), kind, message)
+        shape_error(
+            "circle",
+            shape,
+            "touch 3 or more points spread around the circle",
+        )
     })?;
     let centre = fit.circle.centre;
 

@@ -3,9 +3,10 @@
 
 use nalgebra::{Isometry3, Point3};
 
+use super::geometry::Shape;
 use super::limits::{MIN_LEVER_MM, RESIDUAL_WARN_MM};
 use super::solution::{Lever, PointResidual, Quality, Warning};
-use super::{CalibError, Method, Touch};
+use super::{CalibError, Degeneracy, Method, Touch};
 
 /// A frame built from touches, with the figures that say how good it is.
 #[derive(Debug, Clone, PartialEq)]
@@ -26,29 +27,56 @@ pub(crate) fn require(
     role: &str,
     points: &[Point3<f64>],
 ) -> Result<(), CalibError> {
-    if let Some(spec) = method.role(role) {
-        if points.len() < spec.min_points {
-            return Err(CalibError::TooFewPoints {
-                at: Touch::role(role),
-                method,
-                found: points.len(),
-                min: spec.min_points,
-                hint: spec.hint,
-            });
-        }
-        if let Some(max) = spec.max_points.filter(|&max| points.len() > max) {
-            return Err(CalibError::TooManyPoints {
-                at: Touch::role(role),
-                method,
-                found: points.len(),
-                max,
-            });
-        }
-    }
+    require_count(method, role, points.len())?;
     for (index, p) in points.iter().enumerate() {
         check_finite(role, index, p)?;
     }
     Ok(())
+}
+
+/// Checks that `found` touches are as many as `method` needs for `role`.
+pub(crate) fn require_count(method: Method, role: &str, found: usize) -> Result<(), CalibError> {
+    let Some(spec) = method.role(role) else {
+        return Ok(());
+    };
+    if found < spec.min_points {
+        return Err(CalibError::TooFewPoints {
+            at: Touch::role(role),
+            method,
+            found,
+            min: spec.min_points,
+            hint: spec.hint,
+        });
+    }
+    match spec.max_points {
+        Some(max) if found > max => Err(CalibError::TooManyPoints {
+            at: Touch::role(role),
+            method,
+            found,
+            max,
+        }),
+        _ => Ok(()),
+    }
+}
+
+/// The error for a role whose touches are coincident or collinear; `advice` says what to
+/// touch instead.
+pub(crate) fn shape_error(role: &str, shape: Shape, advice: &str) -> CalibError {
+    let (kind, what) = match shape {
+        Shape::Coincident { rms } => (
+            Degeneracy::Coincident,
+            format!("are all one point (RMS {rms:.4} mm apart)"),
+        ),
+        Shape::Collinear { rms } => (
+            Degeneracy::Collinear,
+            format!("lie on one line (RMS {rms:.4} mm off it)"),
+        ),
+    };
+    CalibError::degenerate(
+        Touch::role(role),
+        kind,
+        format!("the {role} touches {what}: {advice}"),
+    )
 }
 
 /// Fails, naming the touch and the coordinate, when a point is not finite.

@@ -163,13 +163,19 @@ pub fn fit_plane(points: &[Point3<f64>]) -> Result<PlaneFit, Shape> {
     })
 }
 
-/// Fails when the principal axes show coincident or collinear points.
-fn check_spread(principal: &Principal) -> Result<(), Shape> {
+/// Fails when the principal axes show coincident points.
+fn check_apart(principal: &Principal) -> Result<(), Shape> {
     if principal.rms(0) < DEGENERATE_MM {
         return Err(Shape::Coincident {
             rms: principal.rms(0),
         });
     }
+    Ok(())
+}
+
+/// Fails when the principal axes show coincident or collinear points.
+fn check_spread(principal: &Principal) -> Result<(), Shape> {
+    check_apart(principal)?;
     if principal.rms(1) < DEGENERATE_MM {
         return Err(Shape::Collinear {
             rms: principal.rms(1),
@@ -200,11 +206,7 @@ impl Line {
 pub fn fit_line(points: &[Point3<f64>]) -> Result<Line, Shape> {
     let centre = centroid(points);
     let principal = Principal::of_points(points, &centre);
-    if principal.rms(0) < DEGENERATE_MM {
-        return Err(Shape::Coincident {
-            rms: principal.rms(0),
-        });
-    }
+    check_apart(&principal)?;
     Ok(Line {
         point: centre,
         direction: principal.axes[0],

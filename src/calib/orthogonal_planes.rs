@@ -21,7 +21,7 @@
 
 use nalgebra::{Point3, Unit};
 
-use super::fit::{Builder, FrameFit, require};
+use super::fit::{Builder, FrameFit, require, shape_error};
 use super::geometry::{
     Plane, Shape, away_from, centroid, face_angle_deg, fit_line, fit_plane, frame_from_xz,
     intersect_planes, perpendicular,
@@ -41,7 +41,13 @@ pub fn frame(
     require(Method::OrthogonalPlanes, "plane_3", plane_3)?;
     let mut builder = Builder::default();
 
-    let fit1 = fit_plane(plane_1).map_err(|shape| shape_error("plane_1", shape))?;
+    let fit1 = fit_plane(plane_1).map_err(|shape| {
+        shape_error(
+            "plane_1",
+            shape,
+            "spread 3 or more touches over the face, not in a line",
+        )
+    })?;
     let face1 = fit1.plane;
     check_not_on(&face1, "plane_1", plane_2, "plane_2")?;
 
@@ -52,7 +58,7 @@ pub fn frame(
         .collect();
     let line = fit_line(&seen_along_z).map_err(|shape| {
         let Shape::Coincident { rms } = shape else {
-            return shape_error("plane_2", shape);
+            return shape_error("plane_2", shape, "touch plane_2 at points side by side");
         };
         CalibError::degenerate(
             Touch::role("plane_2"),
@@ -144,27 +150,6 @@ pub fn frame(
         "Y = Z × X; origin where the three faces meet".to_string(),
     ];
     Ok(builder.finish(frame_from_xz(&origin, &x_face.normal, &z_face.normal)))
-}
-
-/// The error for a role whose touches are coincident or collinear.
-fn shape_error(role: &str, shape: Shape) -> CalibError {
-    match shape {
-        Shape::Coincident { rms } => CalibError::degenerate(
-            Touch::role(role),
-            Degeneracy::Coincident,
-            format!(
-                "the {role} touches are all one point ({rms:.4} mm apart): spread them over the face"
-            ),
-        ),
-        Shape::Collinear { rms } => CalibError::degenerate(
-            Touch::role(role),
-            Degeneracy::Collinear,
-            format!(
-                "the {role} touches lie on one line ({rms:.4} mm off it): add a touch well off \
-                 that line"
-            ),
-        ),
-    }
 }
 
 /// The error for a face whose normal cannot be given a direction.

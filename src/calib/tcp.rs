@@ -14,7 +14,7 @@
 
 use nalgebra::{Isometry3, Matrix3, Point3, Translation3, UnitQuaternion, Vector3};
 
-use super::fit::check_finite;
+use super::fit::{check_finite, require_count};
 use super::limits::{RESIDUAL_WARN_MM, TCP_GAIN_ERROR, TCP_GAIN_WARN};
 use super::solution::{PointResidual, Quality, Warning};
 use super::{CalibError, Degeneracy, Method, Touch};
@@ -39,16 +39,7 @@ pub struct ToolFit {
 
 /// The tool offset from flange poses `base_T_flange` that all touch one fixed point.
 pub fn tool(flange_poses: &[Isometry3<f64>]) -> Result<ToolFit, CalibError> {
-    let spec = &Method::Tcp.roles()[0];
-    if flange_poses.len() < spec.min_points {
-        return Err(CalibError::TooFewPoints {
-            at: Touch::role(ROLE),
-            method: Method::Tcp,
-            found: flange_poses.len(),
-            min: spec.min_points,
-            hint: spec.hint,
-        });
-    }
+    require_count(Method::Tcp, ROLE, flange_poses.len())?;
     for (i, pose) in flange_poses.iter().enumerate() {
         check_finite(ROLE, i, &Point3::from(pose.translation.vector))?;
         if !pose.rotation.coords.iter().all(|v| v.is_finite()) {
