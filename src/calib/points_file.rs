@@ -17,6 +17,11 @@
 //! coordinates, which a live capture knows) and, for `tcp`, `flange_poses` (4x4 row-major
 //! matrices `base_T_flange`). Reading checks the form; [`solve`](super::solve) checks the
 //! content against the method.
+//!
+//! Approach directions are used where geometry alone cannot orient a normal: by
+//! `circle-datum` for the circle's plane. The other methods orient their axes by the
+//! touches themselves (three-point and four-point by the pendant rule, 3-2-1 by where the
+//! faces are) and accept, but do not need, approaches.
 
 use std::collections::BTreeMap;
 use std::fmt;
@@ -57,6 +62,18 @@ pub struct Roles {
     pub approach: BTreeMap<String, [f64; 3]>,
     /// `tcp`: the flange poses `base_T_flange`, 4x4 row-major.
     pub flange_poses: Option<Vec<[[f64; 4]; 4]>>,
+}
+
+impl Roles {
+    /// Appends one touch to a role (creating the role), as a live capture does.
+    pub fn push(&mut self, role: &str, point: [f64; 3]) {
+        self.points.entry(role.to_string()).or_default().push(point);
+    }
+
+    /// The touches of a role (empty when the role is absent).
+    pub fn role(&self, role: &str) -> &[[f64; 3]] {
+        self.points.get(role).map_or(&[], Vec::as_slice)
+    }
 }
 
 /// The key of a roles object that holds approach directions.

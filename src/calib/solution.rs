@@ -299,6 +299,22 @@ impl Solution {
         }
     }
 
+    /// The frame result, unless this is a tool offset.
+    pub fn frame(&self) -> Option<&FrameSolution> {
+        match self {
+            Solution::Frame(s) => Some(s),
+            Solution::Tool(_) => None,
+        }
+    }
+
+    /// The tool result of `tcp`.
+    pub fn tool(&self) -> Option<&ToolSolution> {
+        match self {
+            Solution::Frame(_) => None,
+            Solution::Tool(s) => Some(s),
+        }
+    }
+
     /// The residuals.
     pub fn residuals(&self) -> &Residuals {
         match self {

@@ -88,8 +88,9 @@ fn points(
     role: &str,
     scale: f64,
 ) -> Result<Vec<Point3<f64>>, CalibError> {
-    let raw = roles.points.get(role).map_or(&[][..], Vec::as_slice);
-    raw.iter()
+    roles
+        .role(role)
+        .iter()
         .enumerate()
         .map(|(i, p)| {
             let point = Point3::from(p.map(|v| v * scale));
