@@ -1,8 +1,15 @@
 //! Benchmarks of the calibration core: best-fit on a million pairs, and each small method on
 //! a typical touch set. `cargo bench --bench calib -- --warm-up-time 1 --measurement-time 3`.
+//!
+//! `best_fit_cpu/1000000` times the same best-fit in CPU time of the benchmark thread
+//! rather than wall time: on a machine shared with other jobs, wall time also counts the
+//! moments the thread waits for a core, CPU time only the work done on one.
 
 use std::hint::black_box;
 
+use std::time::Duration;
+
+use criterion::measurement::{Measurement, ValueFormatter, WallTime};
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use nalgebra::{Isometry3, Point3, Translation3, Vector3};
 use rand::rngs::StdRng;
@@ -21,7 +28,55 @@ fn placement() -> Isometry3<f64> {
     from_fanuc([812.0, -243.0, 157.0, 1.3, -0.7, 31.0])
 }
 
-fn best_fit_bench(c: &mut Criterion) {
+/// CPU time of the calling thread (`CLOCK_THREAD_CPUTIME_ID`).
+fn thread_cpu_time() -> Duration {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `ts` is a valid, writable timespec; the clock id is a constant of libc.
+    let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    assert_eq!(rc, 0, "clock_gettime(CLOCK_THREAD_CPUTIME_ID)");
+    Duration::new(ts.tv_sec as u64, ts.tv_nsec as u32)
+}
+
+/// Criterion measurement in thread CPU time, shown like wall time.
+struct ThreadCpuTime;
+
+static WALL: WallTime = WallTime;
+
+impl Measurement for ThreadCpuTime {
+    type Intermediate = Duration;
+    type Value = Duration;
+
+    fn start(&self) -> Duration {
+        thread_cpu_time()
+    }
+
+    fn end(&self, start: Duration) -> Duration {
+        thread_cpu_time() - start
+    }
+
+    fn add(&self, a: &Duration, b: &Duration) -> Duration {
+        *a + *b
+    }
+
+    fn zero(&self) -> Duration {
+        Duration::ZERO
+    }
+
+    fn to_f64(&self, value: &Duration) -> f64 {
+        value.as_nanos() as f64
+    }
+
+    fn formatter(&self) -> &dyn ValueFormatter {
+        WALL.formatter()
+    }
+}
+
+/// A million nominal/measured pairs: a part 800 x 600 x 200 mm far from the base, moved a
+/// little, touched with ±0.05 mm of noise.
+fn million_pairs() -> (Vec<Point3<f64>>, Vec<Point3<f64>>) {
     let n = 1_000_000;
     let mut rng = StdRng::seed_from_u64(1);
     let truth = from_fanuc([1.2, -0.8, 0.3, 0.3, -0.2, 0.5]);
@@ -39,12 +94,27 @@ fn best_fit_bench(c: &mut Criterion) {
         .iter()
         .map(|q| truth * q + Vector3::from_fn(|_, _| rng.random_range(-0.05..0.05)))
         .collect();
-    let mut group = c.benchmark_group("best_fit");
+    (nominal, measured)
+}
+
+/// `best_fit/1000000` (or another group name) in the measurement `c` uses.
+fn best_fit_group<M: Measurement>(c: &mut Criterion<M>, name: &str) {
+    let (nominal, measured) = million_pairs();
+    let n = nominal.len();
+    let mut group = c.benchmark_group(name);
     group.throughput(Throughput::Bytes((2 * n * 24) as u64));
     group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
         b.iter(|| best_fit::delta(black_box(&nominal), black_box(&measured)).unwrap())
     });
     group.finish();
+}
+
+fn best_fit_bench(c: &mut Criterion) {
+    best_fit_group(c, "best_fit");
+}
+
+fn best_fit_cpu_bench(c: &mut Criterion<ThreadCpuTime>) {
+    best_fit_group(c, "best_fit_cpu");
 }
 
 fn small_methods(c: &mut Criterion) {
@@ -94,4 +164,9 @@ fn small_methods(c: &mut Criterion) {
 }
 
 criterion_group!(benches, best_fit_bench, small_methods);
-criterion_main!(benches);
+criterion_group! {
+    name = cpu_benches;
+    config = Criterion::default().with_measurement(ThreadCpuTime);
+    targets = best_fit_cpu_bench
+}
+criterion_main!(benches, cpu_benches);
