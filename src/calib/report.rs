@@ -1,7 +1,9 @@
 //! The text report of a result, for the technician: the frame in every vendor format, the
-//! corrections, the residual table, the quality figures and the warnings.
+//! corrections, the residual table, the quality figures and the warnings; and the result
+//! JSON laid out for reading (rows of numbers on one line).
 
 use nalgebra::Isometry3;
+use serde_json::Value;
 
 use super::solution::{FrameSolution, Quality, Residuals, Solution, ToolSolution, Warning};
 use crate::pose::{self, VendorPoses};
@@ -244,5 +246,186 @@ fn warning_lines(out: &mut String, warnings: &[Warning]) {
     line(out, &format!("Warnings ({})", warnings.len()));
     for w in warnings {
         line(out, &format!("  ! {}", w.message));
+    }
+}
+
+/// Objects of scalars up to this many characters are written on one line.
+const INLINE_OBJECT: usize = 100;
+
+/// The result JSON of `design.md`, indented, in the order of the result's fields, with each
+/// list of numbers (a point, a matrix row, a vendor pose) and each small object of scalars
+/// (a residual) on one line.
+pub fn json(solution: &Solution) -> String {
+    let compact = serde_json::to_string(solution).unwrap_or_default();
+    let tree = serde_json::from_str::<Ordered>(&compact).unwrap_or(Ordered::Scalar(Value::Null));
+    let mut out = String::new();
+    tree.write(&mut out, 0);
+    out.push('\n');
+    out
+}
+
+/// A JSON value that keeps the order of object keys.
+enum Ordered {
+    Scalar(Value),
+    List(Vec<Ordered>),
+    Object(Vec<(String, Ordered)>),
+}
+
+impl Ordered {
+    fn is_scalar(&self) -> bool {
+        matches!(self, Ordered::Scalar(_))
+    }
+
+    /// The value on one line, when it is a list or small object of scalars.
+    fn inline(&self) -> Option<String> {
+        match self {
+            Ordered::Scalar(v) => Some(v.to_string()),
+            Ordered::List(items) if items.iter().all(Ordered::is_scalar) => {
+                let parts: Vec<String> = items.iter().filter_map(Ordered::inline).collect();
+                Some(format!("[{}]", parts.join(", ")))
+            }
+            Ordered::Object(fields) if fields.iter().all(|(_, v)| v.is_scalar()) => {
+                let parts: Vec<String> = fields
+                    .iter()
+                    .filter_map(|(k, v)| {
+                        Some(format!("{}: {}", Value::String(k.clone()), v.inline()?))
+                    })
+                    .collect();
+                let text = format!("{{{}}}", parts.join(", "));
+                (text.len() <= INLINE_OBJECT).then_some(text)
+            }
+            _ => None,
+        }
+    }
+
+    fn write(&self, out: &mut String, depth: usize) {
+        if let Some(text) = self.inline() {
+            out.push_str(&text);
+            return;
+        }
+        let pad = "  ".repeat(depth + 1);
+        let (open, close, count) = match self {
+            Ordered::List(items) => ('[', ']', items.len()),
+            Ordered::Object(fields) => ('{', '}', fields.len()),
+            Ordered::Scalar(_) => return,
+        };
+        out.push(open);
+        out.push('\n');
+        for i in 0..count {
+            out.push_str(&pad);
+            match self {
+                Ordered::List(items) => items[i].write(out, depth + 1),
+                Ordered::Object(fields) => {
+                    out.push_str(&format!("{}: ", Value::String(fields[i].0.clone())));
+                    fields[i].1.write(out, depth + 1);
+                }
+                Ordered::Scalar(_) => {}
+            }
+            out.push_str(if i + 1 < count { ",\n" } else { "\n" });
+        }
+        out.push_str(&"  ".repeat(depth));
+        out.push(close);
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for Ordered {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_any(OrderedVisitor)
+    }
+}
+
+struct OrderedVisitor;
+
+impl<'de> serde::de::Visitor<'de> for OrderedVisitor {
+    type Value = Ordered;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("a JSON value")
+    }
+
+    fn visit_bool<E>(self, v: bool) -> Result<Ordered, E> {
+        Ok(Ordered::Scalar(Value::from(v)))
+    }
+
+    fn visit_i64<E>(self, v: i64) -> Result<Ordered, E> {
+        Ok(Ordered::Scalar(Value::from(v)))
+    }
+
+    fn visit_u64<E>(self, v: u64) -> Result<Ordered, E> {
+        Ok(Ordered::Scalar(Value::from(v)))
+    }
+
+    fn visit_f64<E>(self, v: f64) -> Result<Ordered, E> {
+        Ok(Ordered::Scalar(Value::from(v)))
+    }
+
+    fn visit_str<E>(self, v: &str) -> Result<Ordered, E> {
+        Ok(Ordered::Scalar(Value::from(v)))
+    }
+
+    fn visit_unit<E>(self) -> Result<Ordered, E> {
+        Ok(Ordered::Scalar(Value::Null))
+    }
+
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Ordered, A::Error> {
+        let mut items = Vec::new();
+        while let Some(item) = seq.next_element()? {
+            items.push(item);
+        }
+        Ok(Ordered::List(items))
+    }
+
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Ordered, A::Error> {
+        let mut fields = Vec::new();
+        while let Some(entry) = map.next_entry()? {
+            fields.push(entry);
+        }
+        Ok(Ordered::Object(fields))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::calib::{points_file, solve};
+
+    const DESIGN_EXAMPLE: &str = r#"{
+      "method": "three-point",
+      "units": "mm",
+      "nominal":  { "origin": [[0,0,0]], "x_axis": [[300,0,0]], "xy_plane": [[0,200,0]] },
+      "measured": { "origin": [[1.2,0.4,0.1]], "x_axis": [[301,-2.1,0.3]], "xy_plane": [[3,199,0.2]] }
+    }"#;
+
+    fn example() -> Solution {
+        solve(&points_file::parse(DESIGN_EXAMPLE, "design.json").unwrap()).unwrap()
+    }
+
+    #[test]
+    fn json_reads_back_to_the_same_solution_bit_for_bit() {
+        let solution = example();
+        let text = json(&solution);
+        assert!(text.starts_with("{\n  \"method\": \"three-point\",\n  \"nominal_frame\""));
+        assert!(text.contains("\n      [1.0, 0.0, 0.0, 0.0],\n"), "{text}");
+        let back: Solution = serde_json::from_str(&text).unwrap();
+        assert_eq!(back, solution);
+    }
+
+    #[test]
+    fn text_report_has_every_section_and_no_negative_zero() {
+        let text = text(&example(), "design.json");
+        for part in [
+            "three-point calibration of design.json",
+            "Measured frame",
+            "FANUC   X,Y,Z,W,P,R    1.200, 0.400, 0.100",
+            "Part correction",
+            "Base correction",
+            "Residuals (mm)  RMS 0.000",
+            "origin[0]",
+            "Quality",
+            "Warnings: none",
+        ] {
+            assert!(text.contains(part), "no {part:?} in\n{text}");
+        }
+        assert!(!text.contains("-0.000,"), "{text}");
     }
 }

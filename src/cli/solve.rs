@@ -25,7 +25,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let file = points_file::parse(&text, &path)?;
     let solution = calib::solve(&file).map_err(|err| anyhow!("{path}: {err}"))?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&solution)?);
+        print!("{}", report::json(&solution));
     } else {
         print!("{}", report::text(&solution, &path));
     }
