@@ -181,7 +181,7 @@ fn missing_role_and_too_few_points_are_named() {
     error_of(
         solve_json(&doc),
         &[
-            "measured.plane_1: 2 point(s)",
+            "measured.plane_1: 2 touches",
             "at least 3",
             "Touch 3 or more",
         ],
@@ -193,7 +193,7 @@ fn missing_role_and_too_few_points_are_named() {
     );
     error_of(
         solve_json(&doc),
-        &["measured.feature: 2 points", "at most 1"],
+        &["measured.feature: 2 touches", "at most 1"],
     );
     let doc = with(three_point(), "/measured/x_axis", json!([[301, -2.1]]));
     error_of(
@@ -383,7 +383,7 @@ fn tcp_poses_that_do_not_constrain_the_offset_are_errors() {
     let doc = tcp(&[[180., 0., 0.], [150., 10., 20.], [200., -25., -10.]]);
     error_of(
         solve_json(&doc),
-        &["measured.flange_poses: 3 point(s)", "at least 4"],
+        &["measured.flange_poses: 3 touches", "at least 4"],
     );
     let mut bad = tcp(&[
         [180., 0., 0.],

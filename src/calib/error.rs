@@ -117,7 +117,7 @@ pub enum CalibError {
         roles: String,
     },
     /// A role has fewer points than the method needs.
-    #[error("{at}: {found} point(s), {method} needs at least {min}: {hint}")]
+    #[error("{at}: {}, {method} needs at least {min}: {hint}", touches(*.found))]
     TooFewPoints {
         /// The role.
         at: Touch,
@@ -131,7 +131,7 @@ pub enum CalibError {
         hint: &'static str,
     },
     /// A role has more points than the method can use.
-    #[error("{at}: {found} points, {method} takes at most {max}")]
+    #[error("{at}: {}, {method} takes at most {max}", touches(*.found))]
     TooManyPoints {
         /// The role.
         at: Touch,
@@ -187,6 +187,15 @@ pub enum CalibError {
     /// A 4x4 matrix of the input (nominal frame, flange pose) is not a rigid transform.
     #[error(transparent)]
     Pose(#[from] PoseError),
+}
+
+/// `1 touch`, `3 touches`.
+fn touches(count: usize) -> String {
+    if count == 1 {
+        "1 touch".to_string()
+    } else {
+        format!("{count} touches")
+    }
 }
 
 impl CalibError {
