@@ -184,6 +184,15 @@ pub enum CalibError {
         /// What is wrong.
         problem: String,
     },
+    /// A setting of the points file (`touch_noise`, `check_points`, `robust`) that cannot be
+    /// used.
+    #[error("{key}: {problem}")]
+    Setting {
+        /// The key in the points file.
+        key: String,
+        /// What is wrong and what to write instead.
+        problem: String,
+    },
     /// A 4x4 matrix of the input (nominal frame, flange pose) is not a rigid transform.
     #[error(transparent)]
     Pose(#[from] PoseError),

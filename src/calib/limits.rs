@@ -44,3 +44,22 @@ pub const LARGE_CORRECTION_DEG: f64 = 45.0;
 /// 3-2-1: touches of plane_2 or plane_3 that all lie this close to an earlier face were
 /// taken on that face, which is an error.
 pub const SAME_FACE_MM: f64 = 0.1;
+
+/// A layout whose worst-direction rotation error exceeds this many degrees (one sigma) per
+/// mm of touch noise gives the geometry warning: it is the figure of two touches 50 mm
+/// apart ([`MIN_LEVER_MM`]), √2 / 50 rad per mm.
+pub const GEOMETRY_WARN_DEG_PER_MM: f64 = 1.620_569_369_082_791;
+
+/// A touch is a suspect when the chance of a deviation that large among the touches tested
+/// is below this (Bonferroni-corrected).
+pub const SUSPECT_P: f64 = 1e-3;
+
+/// At most this many suspects are named, one after the other.
+pub const MAX_SUSPECTS: usize = 3;
+
+/// The residuals show more noise than assumed when a chi-square test gives a p-value
+/// below this.
+pub const NOISE_P: f64 = 1e-3;
+
+/// Guidance names a change only when it cuts its figure by at least this factor.
+pub const GUIDANCE_MIN_GAIN: f64 = 1.25;

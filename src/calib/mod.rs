@@ -20,30 +20,52 @@
 //! [`solve`] runs a whole [`PointsFile`] (nominal and measured sides, corrections) into a
 //! [`Solution`] that serialises to the result JSON of `design.md`; [`points_file::parse`]
 //! reads the file's text and [`report::text`] writes the technician's report.
+//!
+//! **Quality no pendant gives** (issue 6), all of it re-running the method itself on a
+//! [`Layout`] of the measured touches: [`uncertainty`] (touch noise propagated to a 6x6
+//! covariance, 95% half-widths, bounds at named check points, the geometry figure),
+//! [`outliers`] (the touch that does not fit the others, with the result without it),
+//! [`robust`] (best-fit with gross outliers), [`guidance`] (which touch to move, by how much
+//! it helps), [`verify`] (a verify touch against its predicted bound), tied together by
+//! [`assess`]; [`cramer_rao`] gives the best any estimator could do with a layout, and
+//! [`stats`] the distributions behind the tests.
 
 mod error;
+mod features;
 mod fit;
 mod method;
 mod solution;
 mod solve;
 
+pub mod assess;
 pub mod best_fit;
 pub mod circle_datum;
+pub mod cramer_rao;
 pub mod four_point;
 pub mod geometry;
+pub mod guidance;
+pub mod layout;
 pub mod limits;
 pub mod orthogonal_planes;
+pub mod outliers;
 pub mod points_file;
 pub mod report;
+pub mod robust;
+pub mod stats;
 pub mod tcp;
 pub mod three_point;
+pub mod uncertainty;
+pub mod verify;
 
 pub use error::{CalibError, Degeneracy, Side, Touch};
 pub use fit::FrameFit;
+pub use layout::{Estimate, Layout};
 pub use method::{Method, RoleSpec};
 pub use points_file::{PointsFile, PointsFileError, Roles, Units};
 pub use solution::{
-    CircleQuality, FaceAngle, Frame, FrameSolution, Lever, PlaneQuality, PointResidual, Quality,
-    Residuals, Solution, ToolSolution, VendorFrame, Warning,
+    CircleQuality, FaceAngle, Frame, FrameSolution, Lever, PlaneQuality, PointResidual,
+    PoseTipError, Quality, Residuals, Solution, TipErrors, ToolSolution, VendorFrame, Warning,
 };
 pub use solve::solve;
+pub use uncertainty::{Covariance, Uncertainty};
+pub use verify::{VerifyCheck, verify, verify_tool};

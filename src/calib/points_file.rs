@@ -12,6 +12,11 @@
 //! }
 //! ```
 //!
+//! Three optional keys set the quality figures: `"touch_noise": 0.05` (one sigma per
+//! coordinate, file units; default 0.05 mm), `"check_points": {"weld_end": [x, y, z]}`
+//! (points in nominal coordinates whose 95% bound the result reports) and, for best-fit,
+//! `"robust": true` (gross outliers found and left out; see [`robust`](super::robust)).
+//!
 //! A roles object maps each role name to a list of `[x, y, z]` points; two keys are not
 //! roles: `approach` (per role, the tool's approach direction as a unit vector in base
 //! coordinates, which a live capture knows) and, for `tcp`, `flange_poses` (4x4 row-major
@@ -110,6 +115,32 @@ pub struct PointsFile {
     /// The touches on the real part.
     #[serde(deserialize_with = "measured_field")]
     pub measured: Roles,
+    /// The touch noise: one sigma per coordinate, in the file's units (mm by default);
+    /// 0.05 mm when absent. The uncertainty of the result is propagated from it.
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "touch_noise_field"
+    )]
+    pub touch_noise: Option<f64>,
+    /// Points whose uncertainty the result reports (the far end of a weld path...), by
+    /// name, in nominal coordinates: the base coordinates of the nominal cell (where the
+    /// offline program has them), which are the user frame's own coordinates when there is
+    /// no nominal part; in the file's units.
+    #[serde(
+        default,
+        skip_serializing_if = "BTreeMap::is_empty",
+        deserialize_with = "check_points_field"
+    )]
+    pub check_points: BTreeMap<String, [f64; 3]>,
+    /// best-fit: find gross outliers robustly (least median of squares), leave them out
+    /// and fit the rest by least squares.
+    #[serde(
+        default,
+        skip_serializing_if = "std::ops::Not::not",
+        deserialize_with = "robust_field"
+    )]
+    pub robust: bool,
 }
 
 /// What is wrong with a points file's text.
@@ -357,6 +388,59 @@ fn units_field<'de, D: Deserializer<'de>>(d: D) -> Result<Units, D::Error> {
 
 fn nominal_frame_field<'de, D: Deserializer<'de>>(d: D) -> Result<Option<[[f64; 4]; 4]>, D::Error> {
     named(d, "nominal_frame").map(Some)
+}
+
+fn touch_noise_field<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+    let sigma: f64 = named(d, "touch_noise")?;
+    if sigma.is_finite() && sigma > 0.0 {
+        Ok(Some(sigma))
+    } else {
+        Err(de::Error::custom(format!(
+            "touch_noise: {sigma} is not a touch noise: give one sigma per coordinate as a \
+             positive number in the file's units, for example 0.05 (mm)"
+        )))
+    }
+}
+
+fn check_points_field<'de, D: Deserializer<'de>>(
+    d: D,
+) -> Result<BTreeMap<String, [f64; 3]>, D::Error> {
+    d.deserialize_map(CheckPointsVisitor)
+}
+
+fn robust_field<'de, D: Deserializer<'de>>(d: D) -> Result<bool, D::Error> {
+    named(d, "robust")
+}
+
+/// Reads `check_points`: name to `[x, y, z]`, naming the point in errors.
+struct CheckPointsVisitor;
+
+impl<'de> Visitor<'de> for CheckPointsVisitor {
+    type Value = BTreeMap<String, [f64; 3]>;
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("check_points: an object of name to point, such as {\"weld_end\": [x, y, z]}")
+    }
+
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
+        let mut out = BTreeMap::new();
+        while let Some(name) = map.next_key::<String>()? {
+            let path = format!("check_points.{name}");
+            let p = map
+                .next_value_seed(PointSeed)
+                .map_err(|err| within(&path, err))?;
+            if let Some(k) = (0..3).find(|&k| !p[k].is_finite()) {
+                return Err(de::Error::custom(format!(
+                    "{path}: coordinate {} is not a finite number",
+                    ["x", "y", "z"][k]
+                )));
+            }
+            if out.insert(name, p).is_some() {
+                return Err(de::Error::custom(format!("{path}: given twice")));
+            }
+        }
+        Ok(out)
+    }
 }
 
 fn nominal_field<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Roles>, D::Error> {

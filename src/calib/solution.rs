@@ -4,6 +4,10 @@ use nalgebra::{Isometry3, Point3};
 use serde::{Deserialize, Serialize};
 
 use super::Method;
+use super::guidance::Guidance;
+use super::outliers::Outliers;
+use super::robust::RobustFit;
+use super::uncertainty::Uncertainty;
 use crate::pose::{self, PoseError, VendorPoses};
 
 /// A frame as a 4x4 row-major homogeneous matrix, translation in mm.
@@ -258,8 +262,44 @@ pub struct FrameSolution {
     pub residuals: Residuals,
     /// The quality figures.
     pub quality: Quality,
+    /// How far the measured frame can be trusted (touch noise propagated).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub uncertainty: Option<Uncertainty>,
+    /// The touch test of an over-determined set: the touches that do not fit the others.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub outliers: Option<Outliers>,
+    /// best-fit with `"robust": true`: the pairs the robust fit left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub robust: Option<RobustFit>,
+    /// Where to touch to gain the most.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub guidance: Vec<Guidance>,
     /// What to look at, naming the touch to redo.
     pub warnings: Vec<Warning>,
+}
+
+/// One flange pose's tool-tip error (as RoboDK reports it).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PoseTipError {
+    /// The index of the pose in `flange_poses`.
+    pub index: usize,
+    /// The distance of the pose's tool tip from the fixed point, mm.
+    pub error: f64,
+    /// The tool tip minus the fixed point, base, mm.
+    pub vector: [f64; 3],
+}
+
+/// The tool-tip errors of a TCP calibration: mean, standard deviation, max, per pose.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TipErrors {
+    /// The mean distance, mm.
+    pub mean: f64,
+    /// The sample standard deviation of the distances, mm.
+    pub std: f64,
+    /// The largest distance, mm.
+    pub max: f64,
+    /// Every pose.
+    pub per_pose: Vec<PoseTipError>,
 }
 
 /// The result of `tcp`.
@@ -273,8 +313,20 @@ pub struct ToolSolution {
     pub fixed_point: [f64; 3],
     /// How far each pose puts the tool tip from the fixed point.
     pub residuals: Residuals,
+    /// The tool-tip errors: mean, std, max and per pose.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tip_errors: Option<TipErrors>,
     /// The quality figures.
     pub quality: Quality,
+    /// How far the tool offset and the fixed point can be trusted.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub uncertainty: Option<Uncertainty>,
+    /// The touch test: the poses that do not fit the others.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub outliers: Option<Outliers>,
+    /// Which pose to add to gain the most.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub guidance: Vec<Guidance>,
     /// What to look at, naming the pose to redo.
     pub warnings: Vec<Warning>,
 }

@@ -4,16 +4,18 @@
 
 use nalgebra::{Isometry3, Point3, Unit, Vector3};
 
+use super::assess::{Assessment, Settings, assess};
 use super::fit::FrameFit;
+use super::layout::{Fitted, Layout, TouchId};
 use super::limits::{LARGE_CORRECTION_DEG, NOMINAL_RESIDUAL_WARN_MM, RADIUS_WARN_MM};
 use super::points_file::{APPROACH_KEY, FLANGE_POSES_KEY, PointsFile, Roles};
+use super::robust::{self, RobustFit};
 use super::solution::{
-    Frame, FrameSolution, Residuals, Solution, ToolSolution, VendorFrame, Warning, xyz,
+    Frame, FrameSolution, PoseTipError, Residuals, Solution, TipErrors, ToolSolution, VendorFrame,
+    Warning, xyz,
 };
-use super::{
-    CalibError, Method, Side, Touch, best_fit, circle_datum, four_point, orthogonal_planes, tcp,
-    three_point,
-};
+use super::uncertainty::DEFAULT_TOUCH_NOISE_MM;
+use super::{CalibError, Method, Side, Touch, outliers};
 use crate::pose;
 
 /// Computes everything `teach-station solve` reports from a points file.
@@ -127,34 +129,84 @@ fn approach(
         .ok_or_else(|| problem("has zero length: give the tool's direction as [x, y, z]"))
 }
 
-/// The frame of one side's touches with the method.
-fn fit_side(method: Method, side: Side, roles: &Roles, scale: f64) -> Result<FrameFit, CalibError> {
-    let get = |role: &str| points(side, roles, role, scale);
-    let fit = match method {
-        Method::ThreePoint => {
-            three_point::frame(&get("origin")?, &get("x_axis")?, &get("xy_plane")?)
-        }
-        Method::FourPoint => four_point::frame(
-            &get("orient_origin")?,
-            &get("x_axis")?,
-            &get("xy_plane")?,
-            &get("origin")?,
-        ),
-        Method::OrthogonalPlanes => {
-            orthogonal_planes::frame(&get("plane_1")?, &get("plane_2")?, &get("plane_3")?)
-        }
-        Method::CircleDatum => circle_datum::frame(
-            &get("circle")?,
-            &get("feature")?,
-            approach(side, roles, "circle")?.as_ref(),
-        ),
-        Method::BestFit | Method::Tcp => {
-            return Err(CalibError::Nominal(format!(
-                "{method} does not build a frame from one side"
-            )));
-        }
+/// One side's touches of a frame method as a layout (mm).
+fn layout(method: Method, side: Side, roles: &Roles, scale: f64) -> Result<Layout, CalibError> {
+    if matches!(method, Method::BestFit | Method::Tcp) {
+        return Err(CalibError::Nominal(format!(
+            "{method} does not build a frame from one side"
+        )));
+    }
+    let touches = method
+        .roles()
+        .iter()
+        .map(|spec| Ok((spec.name, points(side, roles, spec.name, scale)?)))
+        .collect::<Result<Vec<_>, CalibError>>()?;
+    let approach = match method {
+        Method::CircleDatum => approach(side, roles, "circle")?,
+        _ => None,
     };
-    fit.map_err(|err| err.on(side))
+    Ok(Layout::frame(method, touches, approach))
+}
+
+/// The frame of one side's touches with the method, and the layout it was fitted on.
+fn fit_side(
+    method: Method,
+    side: Side,
+    roles: &Roles,
+    scale: f64,
+) -> Result<(Layout, FrameFit), CalibError> {
+    let layout = layout(method, side, roles, scale)?;
+    match layout.fit().map_err(|err| err.on(side))? {
+        Fitted::Frame(fit) => Ok((layout, fit)),
+        Fitted::Tool(_) => Err(CalibError::Nominal(format!(
+            "{method} does not build a frame"
+        ))),
+    }
+}
+
+/// What the quality figures assume: the touch noise, the check points, the nominal frame.
+fn settings(
+    file: &PointsFile,
+    scale: f64,
+    base_T_nominal: Option<Isometry3<f64>>,
+) -> Result<Settings, CalibError> {
+    if file.robust && file.method != Method::BestFit {
+        return Err(CalibError::Setting {
+            key: "robust".to_string(),
+            problem: format!(
+                "is for best-fit only; {} names the touch that does not fit the others in \
+                 `outliers` instead",
+                file.method
+            ),
+        });
+    }
+    if file.method == Method::Tcp && !file.check_points.is_empty() {
+        return Err(CalibError::Setting {
+            key: "check_points".to_string(),
+            problem: "tcp teaches a tool, not a part frame, so it has no check points: verify \
+                      the tool by touching the fixed point from a new pose"
+                .to_string(),
+        });
+    }
+    let touch_noise = file
+        .touch_noise
+        .map_or(DEFAULT_TOUCH_NOISE_MM, |s| s * scale);
+    super::uncertainty::check_noise(touch_noise)?;
+    Ok(Settings {
+        touch_noise,
+        noise_from: if file.touch_noise.is_some() {
+            "points file"
+        } else {
+            "default"
+        }
+        .to_string(),
+        check_points: file
+            .check_points
+            .iter()
+            .map(|(name, p)| (name.clone(), Point3::from(p.map(|v| v * scale))))
+            .collect(),
+        base_T_nominal: base_T_nominal.unwrap_or_else(Isometry3::identity),
+    })
 }
 
 /// `nominal_frame` in mm, checked.
@@ -181,14 +233,15 @@ fn solve_frame(file: &PointsFile, scale: f64) -> Result<Solution, CalibError> {
     let mut nominal_radius = None;
     let base_T_nominal = match (&file.nominal, nominal_frame(file, scale)?) {
         (Some(roles), _) => {
-            let fit = fit_side(method, Side::Nominal, roles, scale)?;
+            let (_, fit) = fit_side(method, Side::Nominal, roles, scale)?;
             warnings.extend(nominal_warnings(&fit));
             nominal_radius = fit.quality.circle.as_ref().map(|c| c.radius);
             Some(fit.frame)
         }
         (None, frame) => frame,
     };
-    let mut fit = fit_side(method, Side::Measured, &file.measured, scale)?;
+    let settings = settings(file, scale, base_T_nominal)?;
+    let (layout, mut fit) = fit_side(method, Side::Measured, &file.measured, scale)?;
     if let (Some(circle), Some(radius)) = (fit.quality.circle.as_mut(), nominal_radius) {
         circle.nominal_radius = Some(radius);
         if (circle.radius - radius).abs() > RADIUS_WARN_MM {
@@ -204,7 +257,20 @@ fn solve_frame(file: &PointsFile, scale: f64) -> Result<Solution, CalibError> {
         }
     }
     fit.warnings.extend(warnings);
-    Ok(frame_solution(method, base_T_nominal, fit.frame, fit))
+    let assessment = assess(
+        &layout,
+        &Fitted::Frame(fit.clone()),
+        &settings,
+        &outliers::ids(&layout),
+    );
+    Ok(frame_solution(
+        method,
+        base_T_nominal,
+        fit.frame,
+        fit,
+        assessment,
+        None,
+    ))
 }
 
 fn solve_best_fit(file: &PointsFile, scale: f64) -> Result<Solution, CalibError> {
@@ -216,15 +282,87 @@ fn solve_best_fit(file: &PointsFile, scale: f64) -> Result<Solution, CalibError>
     })?;
     let nominal = points(Side::Nominal, nominal_roles, "points", scale)?;
     let measured = points(Side::Measured, &file.measured, "points", scale)?;
-    let fit = best_fit::fit(&nominal, &measured)?;
     let base_T_nominal = nominal_frame(file, scale)?;
-    let base_T_measured = fit.frame * base_T_nominal.unwrap_or_else(Isometry3::identity);
+    let settings = settings(file, scale, base_T_nominal)?;
+    let (keep, robust) = if file.robust {
+        let (keep, fit) = robust::inliers(&nominal, &measured, settings.touch_noise)?;
+        (keep, Some(fit))
+    } else {
+        super::best_fit::delta(&nominal, &measured)?;
+        (vec![true; nominal.len()], None)
+    };
+    let kept = |points: &[Point3<f64>]| -> Vec<Point3<f64>> {
+        points
+            .iter()
+            .zip(&keep)
+            .filter(|(_, k)| **k)
+            .map(|(p, _)| *p)
+            .collect()
+    };
+    let ids: Vec<TouchId> = (0..nominal.len())
+        .filter(|&i| keep[i])
+        .map(|index| TouchId {
+            role: "points",
+            index,
+        })
+        .collect();
+    let layout = Layout::best_fit(
+        kept(&nominal),
+        kept(&measured),
+        base_T_nominal.unwrap_or_else(Isometry3::identity),
+    );
+    let Fitted::Frame(mut fit) = layout.fit()? else {
+        return Err(CalibError::Nominal("best-fit gives a frame".to_string()));
+    };
+    renumber(&mut fit, &ids);
+    if let Some(r) = &robust {
+        fit.warnings.extend(rejected_warnings(r));
+    }
+    let base_T_measured = fit.frame * layout.nominal_frame;
+    let assessment = assess(&layout, &Fitted::Frame(fit.clone()), &settings, &ids);
     Ok(frame_solution(
         Method::BestFit,
         base_T_nominal,
         base_T_measured,
         fit,
+        assessment,
+        robust,
     ))
+}
+
+/// Gives the residuals and warnings of a fit of the kept pairs the indices of the file.
+fn renumber(fit: &mut FrameFit, ids: &[TouchId]) {
+    let original = |i: usize| ids.get(i).map_or(i, |id| id.index);
+    for r in &mut fit.residuals {
+        r.index = original(r.index);
+    }
+    for w in &mut fit.warnings {
+        if let (Some(role), Some(i)) = (&w.role, w.index) {
+            let old = format!("{role}[{i}]");
+            let new = format!("{role}[{}]", original(i));
+            w.message = w.message.replacen(&old, &new, 1);
+            w.index = Some(original(i));
+        }
+    }
+}
+
+/// A warning for each pair the robust fit left out.
+fn rejected_warnings(robust: &RobustFit) -> Vec<Warning> {
+    robust
+        .rejected
+        .iter()
+        .map(|r| {
+            Warning::at(
+                "points",
+                Some(r.index),
+                format!(
+                    "points[{}] is {:.3} mm off the robust fit of the others (more than {:.3} \
+                     mm): left out; check its nominal point or touch it again",
+                    r.index, r.error, robust.threshold
+                ),
+            )
+        })
+        .collect()
 }
 
 /// The frame result: corrections from the two frames, and the large-correction warning.
@@ -233,6 +371,8 @@ fn frame_solution(
     base_T_nominal: Option<Isometry3<f64>>,
     base_T_measured: Isometry3<f64>,
     fit: FrameFit,
+    assessment: Assessment,
+    robust: Option<RobustFit>,
 ) -> Solution {
     let mut warnings = fit.warnings;
     let known = base_T_nominal.is_some();
@@ -246,6 +386,7 @@ fn frame_solution(
              touched on the right feature"
         )));
     }
+    warnings.extend(assessment.warnings);
     Solution::Frame(FrameSolution {
         method,
         nominal_frame: Frame::of(&base_T_nominal),
@@ -254,6 +395,10 @@ fn frame_solution(
         base_correction: Frame::of(&delta),
         residuals: Residuals::of(fit.residuals),
         quality: fit.quality,
+        uncertainty: assessment.uncertainty,
+        outliers: assessment.outliers,
+        robust,
+        guidance: assessment.guidance,
         warnings,
     })
 }
@@ -299,13 +444,45 @@ fn solve_tcp(file: &PointsFile, scale: f64) -> Result<Solution, CalibError> {
             pose::isometry_from_rows(&rows, &format!("measured.{FLANGE_POSES_KEY}[{i}]"))
         })
         .collect::<Result<Vec<_>, _>>()?;
-    let fit = tcp::tool(&poses).map_err(|err| err.on(Side::Measured))?;
+    let settings = settings(file, scale, None)?;
+    let layout = Layout::tcp(&poses);
+    let fitted = layout.fit().map_err(|err| err.on(Side::Measured))?;
+    let Fitted::Tool(fit) = &fitted else {
+        return Err(CalibError::Nominal("tcp gives a tool".to_string()));
+    };
+    let assessment = assess(&layout, &fitted, &settings, &outliers::ids(&layout));
+    let mut warnings = fit.warnings.clone();
+    warnings.extend(assessment.warnings);
+    let residuals = Residuals::of(fit.residuals.clone());
+    let mean = residuals.per_point.iter().map(|r| r.error).sum::<f64>()
+        / residuals.per_point.len().max(1) as f64;
+    let tip_errors = TipErrors {
+        mean,
+        std: residuals.sigma_d,
+        max: residuals.max,
+        per_pose: poses
+            .iter()
+            .enumerate()
+            .map(|(index, pose)| {
+                let v = pose * Point3::from(fit.flange_T_tcp.translation.vector) - fit.fixed_point;
+                PoseTipError {
+                    index,
+                    error: v.norm(),
+                    vector: [v.x, v.y, v.z],
+                }
+            })
+            .collect(),
+    };
     Ok(Solution::Tool(ToolSolution {
         method: Method::Tcp,
         tool: VendorFrame::of(&fit.flange_T_tcp),
         fixed_point: xyz(&fit.fixed_point),
-        residuals: Residuals::of(fit.residuals),
-        quality: fit.quality,
-        warnings: fit.warnings,
+        residuals,
+        tip_errors: Some(tip_errors),
+        quality: fit.quality.clone(),
+        uncertainty: assessment.uncertainty,
+        outliers: assessment.outliers,
+        guidance: assessment.guidance,
+        warnings,
     }))
 }

@@ -1,0 +1,301 @@
+//! Bad-touch detection: in an over-determined set, the touch whose deviation does not fit
+//! the others (a slipped probe, a wrong feature) is named, with the result without it.
+//!
+//! **The test.** Each touch whose role has more than its minimum is left out in turn; the
+//! others are fitted by the method itself, and the left-out touch's deviation from the
+//! features of that fit (see [`features`](super::features): the components its feature
+//! constrains) is compared with its predicted spread: the touch's own noise plus the
+//! uncertainty of the fit of the others, propagated to first order. The statistic
+//! `dᵀ V⁻¹ d` is chi-square with as many degrees of freedom as the feature constrains (a
+//! deleted, studentised residual). For best-fit and tcp, linear least squares, the same
+//! figure is the closed form `eᵀ (I - H)⁻¹ e / σ²` with the hat block `H = G M⁻¹ Gᵀ`.
+//!
+//! **The scale.** Deviations are measured against the touch noise σ, or against the noise
+//! the touches themselves show when that is larger (with 5 or more touches tested: the
+//! median statistic, divided by the chi-square median, is a robust estimate that one bad
+//! touch does not move), so that a noise set too small does not make every touch a suspect.
+//!
+//! **The decision.** A touch is a suspect when the chance of a statistic that large among
+//! the touches tested (Bonferroni: p times the number tested) is below 0.1%. The worst
+//! suspect is named, the set is tested again without it, up to three suspects.
+
+use nalgebra::{DVector, Matrix3};
+use serde::{Deserialize, Serialize};
+
+use super::CalibError;
+use super::features::Features;
+use super::layout::{Estimate, Fitted, Layout, TouchId};
+use super::limits::{MAX_SUSPECTS, SUSPECT_P};
+use super::solution::VendorFrame;
+use super::stats::{chi2_median, chi2_sf};
+use super::uncertainty::{Linear, differentiate, mahalanobis};
+
+/// The result of the touch test.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Outliers {
+    /// The number of touches that could be tested (their role has more than its minimum).
+    pub tested: usize,
+    /// The noise the deviations were measured against, one sigma, mm.
+    pub scale: f64,
+    /// The touch that fits the others least, whether or not it is a suspect.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub worst: Option<TouchTest>,
+    /// The touches that do not fit the others, worst first, each with the result without it
+    /// (and without the suspects before it).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub suspects: Vec<Suspect>,
+}
+
+/// One touch's test.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TouchTest {
+    /// The role.
+    pub role: String,
+    /// The index inside the role (as in the points file).
+    pub index: usize,
+    /// The size of its deviation from the fit of the others, mm.
+    pub deviation: f64,
+    /// The test statistic `dᵀ V⁻¹ d` (chi-square).
+    pub statistic: f64,
+    /// Its degrees of freedom (the directions the feature constrains).
+    pub dof: usize,
+    /// The chance of a statistic this large among the touches tested (Bonferroni).
+    pub p_value: f64,
+}
+
+/// A touch that does not fit the others, and the result without it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Suspect {
+    /// The test.
+    #[serde(flatten)]
+    pub test: TouchTest,
+    /// The result without it.
+    pub without: Without,
+}
+
+/// The result without the suspects so far.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Without {
+    /// The measured frame (tcp: the tool) without them.
+    pub frame: VendorFrame,
+    /// tcp: the fixed point without them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fixed_point: Option<[f64; 3]>,
+    /// How far the frame's origin (tcp: the tool offset) moves when they are left out, mm.
+    pub moved: f64,
+    /// How far the frame turns, degrees (frames).
+    pub turned_deg: f64,
+    /// The RMS residual of the remaining touches, mm.
+    pub rms: f64,
+}
+
+/// One round of tests: every testable touch's unit statistic (σ = 1) and dof.
+struct Round {
+    /// (place in the layout, deviation size, unit statistic, dof).
+    tests: Vec<(usize, f64, f64, usize)>,
+}
+
+/// Whether the touch at `k` can be left out: its role keeps its minimum.
+fn removable(layout: &Layout, k: usize) -> bool {
+    let Some(id) = layout.touch(k) else {
+        return false;
+    };
+    let min = layout
+        .method
+        .role(id.role)
+        .map_or(usize::MAX, |s| s.min_points);
+    layout.role(id.role).len() > min
+}
+
+/// The deleted statistics of every removable touch of `layout`.
+fn round(layout: &Layout, fitted: &Fitted) -> Round {
+    let estimate = layout.estimate_of(fitted);
+    if let Some(linear) = Linear::of(layout, &estimate) {
+        return linear_round(layout, &estimate, &linear);
+    }
+    let mut tests = Vec::new();
+    for k in (0..layout.len()).filter(|&k| removable(layout, k)) {
+        let Ok(others) = layout.without(k).fit() else {
+            continue;
+        };
+        let d = Features::of(&layout.without(k), &others).deviation(layout, k);
+        let deleted = |perturbed: &Layout| -> Result<DVector<f64>, CalibError> {
+            let rest = perturbed.without(k);
+            let fit = rest.fit()?;
+            Ok(Features::of(&rest, &fit).deviation(perturbed, k))
+        };
+        let Ok(j) = differentiate(layout, d.len(), deleted) else {
+            continue;
+        };
+        if let Some((stat, dof)) = mahalanobis(&d, &(&j * j.transpose())) {
+            tests.push((k, d.norm(), stat, dof));
+        }
+    }
+    Round { tests }
+}
+
+/// The closed-form deleted statistics of best-fit and tcp.
+fn linear_round(layout: &Layout, estimate: &Estimate, linear: &Linear) -> Round {
+    let mut tests = Vec::new();
+    for k in (0..layout.len()).filter(|&k| removable(layout, k)) {
+        let g = Linear::block(layout, estimate, k);
+        let e = Linear::deviation(layout, estimate, k);
+        let h = g * linear.inverse * g.transpose();
+        let Some(inv) = (Matrix3::identity() - h).try_inverse() else {
+            continue;
+        };
+        // A touch the others cannot predict (leverage ~1) cannot be tested.
+        if !inv.iter().all(|v| v.is_finite()) || (Matrix3::identity() - h).determinant() < 1e-9 {
+            continue;
+        }
+        let deleted = inv * e;
+        tests.push((k, deleted.norm(), e.dot(&deleted), 3));
+    }
+    Round { tests }
+}
+
+/// The noise to test against: σ, or the robust figure of the touches when larger.
+fn scale(round: &Round, sigma: f64) -> f64 {
+    if round.tests.len() < 5 {
+        return sigma;
+    }
+    let mut ratios: Vec<f64> = round
+        .tests
+        .iter()
+        .map(|&(_, _, stat, dof)| stat / chi2_median(dof))
+        .collect();
+    ratios.sort_by(f64::total_cmp);
+    let n = ratios.len();
+    let median = if n % 2 == 1 {
+        ratios[n / 2]
+    } else {
+        (ratios[n / 2 - 1] + ratios[n / 2]) / 2.0
+    };
+    sigma.max(median.sqrt())
+}
+
+/// Tests the touches of `layout` (fitted as `fitted`) at touch noise `sigma`; `ids` names
+/// each touch as the points file does (after robust rejection, the layout's indices differ).
+pub fn test(layout: &Layout, fitted: &Fitted, sigma: f64, ids: &[TouchId]) -> Outliers {
+    let first = round(layout, fitted);
+    let scale = scale(&first, sigma);
+    let tested = first.tests.len();
+    let worst = worst(&first, scale, tested, ids);
+    let mut suspects = Vec::new();
+    let mut current = layout.clone();
+    let mut current_ids = ids.to_vec();
+    let mut this = first;
+    let reference = layout.estimate_of(fitted);
+    while suspects.len() < MAX_SUSPECTS {
+        let Some(test) = worst_test(&this, scale, tested) else {
+            break;
+        };
+        if test.3 >= SUSPECT_P {
+            break;
+        }
+        let k = test.0;
+        let rest = current.without(k);
+        let Ok(rest_fit) = rest.fit() else {
+            break;
+        };
+        suspects.push(Suspect {
+            test: touch_test(&this, k, scale, tested, &current_ids),
+            without: without(&rest, &rest_fit, &reference),
+        });
+        current_ids.remove(k);
+        current = rest;
+        this = round(&current, &rest_fit);
+    }
+    Outliers {
+        tested,
+        scale,
+        worst,
+        suspects,
+    }
+}
+
+/// The worst test of a round: (place, deviation, statistic at `scale`, Bonferroni p).
+fn worst_test(round: &Round, scale: f64, tested: usize) -> Option<(usize, f64, f64, f64)> {
+    round
+        .tests
+        .iter()
+        .map(|&(k, deviation, stat, dof)| {
+            let t = stat / (scale * scale);
+            (
+                k,
+                deviation,
+                t,
+                (chi2_sf(dof as f64, t) * tested as f64).min(1.0),
+            )
+        })
+        .min_by(|a, b| a.3.total_cmp(&b.3).then(b.2.total_cmp(&a.2)))
+}
+
+fn touch_test(round: &Round, k: usize, scale: f64, tested: usize, ids: &[TouchId]) -> TouchTest {
+    let &(_, deviation, stat, dof) = round
+        .tests
+        .iter()
+        .find(|t| t.0 == k)
+        .unwrap_or(&(k, 0.0, 0.0, 1));
+    let statistic = stat / (scale * scale);
+    let id = ids
+        .get(k)
+        .cloned()
+        .unwrap_or(TouchId { role: "", index: k });
+    TouchTest {
+        role: id.role.to_string(),
+        index: id.index,
+        deviation,
+        statistic,
+        dof,
+        p_value: (chi2_sf(dof as f64, statistic) * tested as f64).min(1.0),
+    }
+}
+
+fn worst(round: &Round, scale: f64, tested: usize, ids: &[TouchId]) -> Option<TouchTest> {
+    worst_test(round, scale, tested).map(|t| touch_test(round, t.0, scale, tested, ids))
+}
+
+/// The result of a layout with touches left out, against the full result.
+pub(crate) fn without(rest: &Layout, fitted: &Fitted, reference: &Estimate) -> Without {
+    let estimate = rest.estimate_of(fitted);
+    let error = estimate.error_from(reference);
+    let (frame, fixed_point) = match estimate {
+        Estimate::Frame(f) => (VendorFrame::of(&f), None),
+        Estimate::Tool {
+            offset,
+            fixed_point,
+        } => (
+            VendorFrame::of(&nalgebra::Isometry3::translation(
+                offset.x, offset.y, offset.z,
+            )),
+            Some([fixed_point.x, fixed_point.y, fixed_point.z]),
+        ),
+    };
+    let frames = matches!(estimate, Estimate::Frame(_));
+    let residuals = match fitted {
+        Fitted::Frame(f) => &f.residuals,
+        Fitted::Tool(t) => &t.residuals,
+    };
+    Without {
+        frame,
+        fixed_point,
+        moved: error.fixed_rows::<3>(0).norm(),
+        turned_deg: if frames {
+            error.fixed_rows::<3>(3).norm().to_degrees()
+        } else {
+            0.0
+        },
+        rms: super::solution::Residuals::of(residuals.clone()).rms,
+    }
+}
+
+/// The names of a layout's touches, as in the points file.
+pub fn ids(layout: &Layout) -> Vec<TouchId> {
+    (0..layout.len()).filter_map(|k| layout.touch(k)).collect()
+}
+
+/// Whether any touch of the layout can be tested (some role above its minimum).
+pub fn testable(layout: &Layout) -> bool {
+    (0..layout.len()).any(|k| removable(layout, k))
+}
