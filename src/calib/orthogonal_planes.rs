@@ -15,11 +15,20 @@
 //! same faces anywhere in any order gives the same frame. Approach directions are not used:
 //! the faces themselves say which side is which, for convex and concave corners alike.
 //!
+//! **More touches than 3 + 2 + 1.** The staged construction above uses each face's
+//! touches for that face alone; with extra touches it is refined (Gauss-Newton, two or
+//! three steps) to the joint least-squares fit: the frame whose three faces z = 0, x = 0,
+//! y = 0 minimise the sum of squared distances of all touches from their faces. Touches
+//! of plane 2 at two heights then also steady the tilt of Z, touches of plane 3 along the
+//! face also the turn about Z, and the frame reaches the Cramér-Rao bound of the layout
+//! (see `BENCHMARKS.md`). A minimal set is fitted exactly by the staged construction and
+//! is not refined.
+//!
 //! Where plane 2 or plane 3 has 3+ touches off a line, the face is also fitted freely to
 //! report its angle to the others (quality, warnings); a face within 30° of parallel to an
 //! earlier one is an error (touches on the wrong face).
 
-use nalgebra::{Point3, Unit};
+use nalgebra::{Isometry3, Matrix6, Point3, Unit, UnitQuaternion, Vector3, Vector6};
 
 use super::fit::{Builder, FrameFit, require, shape_error};
 use super::geometry::{
@@ -103,6 +112,18 @@ pub fn frame(
         )
     })?;
 
+    let staged = frame_from_xz(&origin, &x_face.normal, &z_face.normal);
+    let frame = if plane_1.len() + plane_2.len() + plane_3.len() > MINIMAL_TOUCHES {
+        joint(staged, [plane_1, plane_2, plane_3])
+    } else {
+        staged
+    };
+    // The faces of the frame: z = 0, x = 0, y = 0.
+    let face = |axis: Vector3<f64>| Plane {
+        point: Point3::from(frame.translation.vector),
+        normal: Unit::new_normalize(frame.rotation * axis),
+    };
+    let (face1, face2, face3) = (face(Vector3::z()), face(Vector3::x()), face(Vector3::y()));
     builder.residuals(
         "plane_1",
         "plane_1",
@@ -149,7 +170,48 @@ pub fn frame(
             .to_string(),
         "Y = Z × X; origin where the three faces meet".to_string(),
     ];
-    Ok(builder.finish(frame_from_xz(&origin, &x_face.normal, &z_face.normal)))
+    Ok(builder.finish(frame))
+}
+
+/// The touches of a minimal 3-2-1 set: 3 + 2 + 1.
+const MINIMAL_TOUCHES: usize = 6;
+
+/// Gauss-Newton steps of the joint fit at most (it converges in two or three).
+const JOINT_STEPS: usize = 20;
+
+/// The joint least-squares fit of three mutually square faces through one corner: the
+/// frame that minimises the sum of squared distances of every touch from its face
+/// (plane_1: z = 0, plane_2: x = 0, plane_3: y = 0 in frame coordinates), by Gauss-Newton
+/// from the staged frame. Touch `p` of a face with normal `n` deviates by `n·(p - o)`; a
+/// step `(δo, δφ)` (origin, rotation about base axes) changes that by `-n·δo + (n × (p - o))·δφ`.
+fn joint(staged: Isometry3<f64>, faces: [&[Point3<f64>]; 3]) -> Isometry3<f64> {
+    let axes = [Vector3::z(), Vector3::x(), Vector3::y()];
+    let mut frame = staged;
+    for _ in 0..JOINT_STEPS {
+        let mut jtj = Matrix6::zeros();
+        let mut jtr = Vector6::zeros();
+        let o = frame.translation.vector;
+        for (points, axis) in faces.iter().zip(axes) {
+            let n = frame.rotation * axis;
+            for p in points.iter() {
+                let v = p.coords - o;
+                let c = n.cross(&v);
+                let j = Vector6::new(-n.x, -n.y, -n.z, c.x, c.y, c.z);
+                jtj += j * j.transpose();
+                jtr += j * n.dot(&v);
+            }
+        }
+        let Some(step) = jtj.cholesky().map(|c| -c.solve(&jtr)) else {
+            return staged;
+        };
+        frame.translation.vector += step.fixed_rows::<3>(0);
+        frame.rotation =
+            UnitQuaternion::from_scaled_axis(step.fixed_rows::<3>(3).into_owned()) * frame.rotation;
+        if step.norm() < 1e-13 * (1.0 + o.norm()) {
+            break;
+        }
+    }
+    frame
 }
 
 /// The error for a face whose normal cannot be given a direction.

@@ -212,11 +212,11 @@ pub(crate) fn propagate(layout: &Layout, fitted: &Fitted) -> Result<Propagation,
     })?;
     let jf = j.rows(0, 6);
     let jd = j.rows(6, m);
-    let unit_covariance = Matrix6::from_iterator((&jf * jf.transpose()).iter().copied());
+    let unit_covariance = Matrix6::from_iterator((jf * jf.transpose()).iter().copied());
     Ok(Propagation {
         estimate,
         unit_covariance,
-        residual: mahalanobis(&deviations, &(&jd * jd.transpose())),
+        residual: mahalanobis(&deviations, &(jd * jd.transpose())),
     })
 }
 
@@ -363,22 +363,33 @@ pub fn covariance_of(
     fitted: &Fitted,
     sigma: f64,
 ) -> Result<Covariance, CalibError> {
-    let p = propagate(layout, fitted)?;
+    let estimate = layout.estimate_of(fitted);
+    let unit = match Linear::of(layout, &estimate) {
+        Some(linear) => linear.inverse,
+        None => {
+            let j = jacobian_about(layout, &estimate)?;
+            Matrix6::from_iterator((&j * j.transpose()).iter().copied())
+        }
+    };
     Ok(Covariance {
-        estimate: p.estimate,
-        matrix: p.unit_covariance * (sigma * sigma),
+        estimate,
+        matrix: unit * (sigma * sigma),
         sigma,
+    })
+}
+
+/// The Jacobian of the error vector about `reference`, by central differences.
+fn jacobian_about(layout: &Layout, reference: &Estimate) -> Result<DMatrix<f64>, CalibError> {
+    differentiate(layout, 6, |perturbed| {
+        let error = perturbed.estimate()?.error_from(reference);
+        Ok(DVector::from_column_slice(error.as_slice()))
     })
 }
 
 /// The Jacobian of the estimate's error vector with respect to every touched coordinate
 /// (6 x 3n), by central differences of [`Layout::fit`]: for checks of the closed forms.
 pub fn numeric_jacobian(layout: &Layout) -> Result<DMatrix<f64>, CalibError> {
-    let reference = layout.estimate()?;
-    differentiate(layout, 6, |perturbed| {
-        let error = perturbed.estimate()?.error_from(&reference);
-        Ok(DVector::from_column_slice(error.as_slice()))
-    })
+    jacobian_about(layout, &layout.estimate()?)
 }
 
 /// The geometry figure of a layout: how much it amplifies touch noise into frame error.

@@ -40,7 +40,7 @@ pub struct VerifyCheck {
     pub within: bool,
 }
 
-fn uncertainty<'a>(u: &'a Option<Uncertainty>) -> Result<&'a Uncertainty, CalibError> {
+fn uncertainty(u: &Option<Uncertainty>) -> Result<&Uncertainty, CalibError> {
     u.as_ref().ok_or_else(|| CalibError::Setting {
         key: "uncertainty".to_string(),
         problem: "the result has no uncertainty (made by an older version?): solve it again"
