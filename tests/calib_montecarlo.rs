@@ -414,10 +414,7 @@ fn fixed_placement() -> Isometry3<f64> {
     from_fanuc([812.0, -243.0, 157.0, 11.3, -7.7, 31.0])
 }
 
-fn frames(
-    method: Method,
-    layouts: Vec<(&'static str, bool, Roles)>,
-) -> Vec<Fixed> {
+fn frames(method: Method, layouts: Vec<(&'static str, bool, Roles)>) -> Vec<Fixed> {
     let t = fixed_placement();
     let approach =
         (method == Method::CircleDatum).then(|| Unit::new_normalize(t.rotation * -Vector3::z()));

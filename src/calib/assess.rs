@@ -85,16 +85,7 @@ pub fn assess(
     let guidance = guidance::advise(layout, &covariance);
 
     for s in outliers.iter().flat_map(|o| &o.suspects) {
-        let t = &s.test;
-        warnings.push(Warning::at(
-            &t.role,
-            Some(t.index),
-            format!(
-                "{}[{}] does not fit the other touches: {:.3} mm off the fit of the others \
-                 (p = {:.1e}); without it the result moves {:.3} mm and turns {:.3}°: re-touch it",
-                t.role, t.index, t.deviation, t.p_value, s.without.moved, s.without.turned_deg
-            ),
-        ));
+        warnings.push(suspect_warning(s));
     }
     let suspects = outliers.as_ref().is_some_and(|o| !o.suspects.is_empty());
     if let Some(n) = uncertainty
@@ -143,5 +134,38 @@ pub fn assess(
         outliers,
         guidance,
         warnings,
+    }
+}
+
+/// The warning for a suspect: the touch to redo, or the touches that disagree.
+fn suspect_warning(s: &outliers::Suspect) -> Warning {
+    let t = &s.test;
+    if s.alike.is_empty() {
+        return Warning::at(
+            &t.role,
+            Some(t.index),
+            format!(
+                "{}[{}] does not fit the other touches: {:.3} mm off the fit of the others \
+                 (p = {:.1e}); without it the result moves {:.3} mm and turns {:.3}°: re-touch it",
+                t.role, t.index, t.deviation, t.p_value, s.without.moved, s.without.turned_deg
+            ),
+        );
+    }
+    let names: Vec<String> = std::iter::once(t)
+        .chain(&s.alike)
+        .map(|a| format!("{}[{}]", a.role, a.index))
+        .collect();
+    let message = format!(
+        "{} disagree: {:.3} mm off the fit of the others (p = {:.1e}), and the touches cannot \
+         tell which is off: re-touch them (or add a touch to the role to outvote the bad one)",
+        names.join(" and "),
+        t.deviation,
+        t.p_value
+    );
+    let one_role = s.alike.iter().all(|a| a.role == t.role);
+    if one_role {
+        Warning::at(&t.role, None, message)
+    } else {
+        Warning::general(message)
     }
 }

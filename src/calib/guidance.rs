@@ -172,8 +172,22 @@ fn reach(now: f64, extent: f64) -> Option<f64> {
     }
 }
 
+/// A number with `decimals` digits, never `-0`.
+fn number(v: f64, decimals: usize) -> String {
+    let text = format!("{v:.decimals$}");
+    match text.strip_prefix('-') {
+        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
+        _ => text,
+    }
+}
+
 fn xyz(p: &Point3<f64>) -> String {
-    format!("[{:.0}, {:.0}, {:.0}]", p.x, p.y, p.z)
+    format!(
+        "[{}, {}, {}]",
+        number(p.x, 0),
+        number(p.y, 0),
+        number(p.z, 0)
+    )
 }
 
 fn candidates(layout: &Layout, estimate: &Estimate) -> Vec<Candidate> {
@@ -524,12 +538,12 @@ fn tcp(layout: &Layout, offset: &Vector3<f64>, fixed_point: &Point3<f64>) -> Vec
                 layout: layout.added_pose(&pose),
                 target: Some(flange),
                 what: format!(
-                    "add a pose tilted {:.0}° from flange_poses[0] about the flange axis [{:.2}, \
-                     {:.2}, {:.2}], tip on the fixed point",
+                    "add a pose turned {:.0}° from flange_poses[0] about the flange axis [{}, {}, \
+                     {}], tip on the fixed point",
                     sign * TCP_TILT_DEG,
-                    axis.x,
-                    axis.y,
-                    axis.z
+                    number(axis.x, 2),
+                    number(axis.y, 2),
+                    number(axis.z, 2)
                 ),
             });
         }

@@ -10,10 +10,21 @@
 //! deleted, studentised residual). For best-fit and tcp, linear least squares, the same
 //! figure is the closed form `eᵀ (I - H)⁻¹ e / σ²` with the hat block `H = G M⁻¹ Gᵀ`.
 //!
-//! **The scale.** Deviations are measured against the touch noise σ, or against the noise
-//! the touches themselves show when that is larger (with 5 or more touches tested: the
-//! median statistic, divided by the chi-square median, is a robust estimate that one bad
-//! touch does not move), so that a noise set too small does not make every touch a suspect.
+//! **The scale.** Deviations are measured against the touch noise σ, or, with 10 or more
+//! touches tested (a best-fit path, many TCP poses), against the noise the touches
+//! themselves show when that is larger: the median statistic divided by the chi-square
+//! median, a robust estimate that one bad touch does not move, so that a noise set too
+//! small does not make every touch a suspect. With fewer touches one bad touch spoils most
+//! of the others' tests and the median with them; the noise estimate of the uncertainty
+//! then says when σ is too small.
+//!
+//! **Which touch.** A touch can only be named where the others outvote it: two touches of
+//! one point that disagree, or a role with a single touch more than its minimum, give
+//! (nearly) the same statistic for each of them. The statistic is the drop in chi-square
+//! when the touch is left out, so half the difference of two statistics is the
+//! log-likelihood ratio of "this one is off" against "that one is off". When another
+//! touch's statistic comes within 9.21 of the worst (odds below 100 to 1), the suspect
+//! lists it in `alike` and the warning asks for all of them; the search stops there.
 //!
 //! **The decision.** A touch is a suspect when the chance of a statistic that large among
 //! the touches tested (Bonferroni: p times the number tested) is below 0.1%. The worst
@@ -26,6 +37,15 @@ use super::CalibError;
 use super::features::Features;
 use super::layout::{Estimate, Fitted, Layout, TouchId};
 use super::limits::{MAX_SUSPECTS, SUSPECT_P};
+
+/// A test whose statistic is within this of the worst one's makes the worst ambiguous:
+/// the statistic is the drop in chi-square when the touch is left out, so half the
+/// difference is the log-likelihood ratio of "this one is off" against "that one is off";
+/// 9.21 = 2 ln 100, odds below 100 to 1.
+const ALIKE: f64 = 9.21;
+
+/// Touches tested from which on the robust scale is used.
+const ROBUST_SCALE_TESTS: usize = 10;
 use super::solution::VendorFrame;
 use super::stats::{chi2_median, chi2_sf};
 use super::uncertainty::{Linear, differentiate, mahalanobis};
@@ -69,6 +89,12 @@ pub struct Suspect {
     /// The test.
     #[serde(flatten)]
     pub test: TouchTest,
+    /// Other touches whose test is nearly as bad (a statistic within 9.21 of it: odds below
+    /// 100 to 1 that this one rather than that one is off): the set cannot tell which of
+    /// them is off (two touches of one point that disagree, a role with one touch more
+    /// than its minimum), so the technician re-touches them all.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub alike: Vec<TouchTest>,
     /// The result without it.
     pub without: Without,
 }
@@ -156,7 +182,7 @@ fn linear_round(layout: &Layout, estimate: &Estimate, linear: &Linear) -> Round 
 
 /// The noise to test against: σ, or the robust figure of the touches when larger.
 fn scale(round: &Round, sigma: f64) -> f64 {
-    if round.tests.len() < 5 {
+    if round.tests.len() < ROBUST_SCALE_TESTS {
         return sigma;
     }
     let mut ratios: Vec<f64> = round
@@ -198,10 +224,21 @@ pub fn test(layout: &Layout, fitted: &Fitted, sigma: f64, ids: &[TouchId]) -> Ou
         let Ok(rest_fit) = rest.fit() else {
             break;
         };
+        let alike: Vec<TouchTest> = this
+            .tests
+            .iter()
+            .filter(|t| t.0 != k && t.2 / (scale * scale) >= test.2 - ALIKE)
+            .map(|t| touch_test(&this, t.0, scale, tested, &current_ids))
+            .collect();
+        let ambiguous = !alike.is_empty();
         suspects.push(Suspect {
             test: touch_test(&this, k, scale, tested, &current_ids),
+            alike,
             without: without(&rest, &rest_fit, &reference),
         });
+        if ambiguous {
+            break;
+        }
         current_ids.remove(k);
         current = rest;
         this = round(&current, &rest_fit);

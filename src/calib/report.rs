@@ -5,7 +5,13 @@
 use nalgebra::Isometry3;
 use serde_json::Value;
 
-use super::solution::{FrameSolution, Quality, Residuals, Solution, ToolSolution, Warning};
+use super::guidance::Guidance;
+use super::outliers::Outliers;
+use super::robust::RobustFit;
+use super::solution::{
+    FrameSolution, Quality, Residuals, Solution, TipErrors, ToolSolution, Warning,
+};
+use super::uncertainty::Uncertainty;
 use crate::pose::{self, VendorPoses};
 
 /// Decimals for lengths (mm) and angles (deg) in the report.
@@ -58,6 +64,16 @@ fn frame_report(out: &mut String, s: &FrameSolution) {
     );
     residual_table(out, &s.residuals);
     quality_lines(out, &s.quality);
+    if let Some(u) = &s.uncertainty {
+        uncertainty_lines(out, u, false);
+    }
+    if let Some(o) = &s.outliers {
+        outlier_lines(out, o);
+    }
+    if let Some(r) = &s.robust {
+        robust_lines(out, r);
+    }
+    guidance_lines(out, &s.guidance);
     warning_lines(out, &s.warnings);
 }
 
@@ -77,8 +93,201 @@ fn tool_report(out: &mut String, s: &ToolSolution) {
     );
     line(out, "");
     residual_table(out, &s.residuals);
+    if let Some(t) = &s.tip_errors {
+        tip_lines(out, t);
+    }
     quality_lines(out, &s.quality);
+    if let Some(u) = &s.uncertainty {
+        uncertainty_lines(out, u, true);
+    }
+    if let Some(o) = &s.outliers {
+        outlier_lines(out, o);
+    }
+    guidance_lines(out, &s.guidance);
     warning_lines(out, &s.warnings);
+}
+
+/// `±a, ±b, ±c` with [`DECIMALS`] digits.
+fn plus_minus(values: &[f64]) -> String {
+    values
+        .iter()
+        .map(|v| format!("±{v:.DECIMALS$}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn tip_lines(out: &mut String, t: &TipErrors) {
+    line(
+        out,
+        &format!(
+            "Tip errors (mm) mean {:.3}, std {:.3}, max {:.3} over {} poses",
+            t.mean,
+            t.std,
+            t.max,
+            t.per_pose.len()
+        ),
+    );
+    for p in &t.per_pose {
+        line(
+            out,
+            &format!(
+                "  flange_poses[{}]  {:.3}  ({})",
+                p.index,
+                p.error,
+                numbers(&p.vector)
+            ),
+        );
+    }
+    line(out, "");
+}
+
+fn uncertainty_lines(out: &mut String, u: &Uncertainty, tool: bool) {
+    line(
+        out,
+        &format!(
+            "Uncertainty (95%, per axis; touch noise {:.3} mm one sigma, {})",
+            u.touch_noise, u.noise_from
+        ),
+    );
+    let mut item = |label: &str, text: String| line(out, &format!("  {label:<12} {text}"));
+    if tool {
+        item(
+            "tool offset",
+            format!("{} mm along flange X, Y, Z", plus_minus(&u.origin_95)),
+        );
+    } else {
+        item(
+            "origin",
+            format!("{} mm along base X, Y, Z", plus_minus(&u.origin_95)),
+        );
+    }
+    if let Some(r) = &u.rotation_95 {
+        item("rotation", format!("{}° about base X, Y, Z", plus_minus(r)));
+    }
+    if let Some(f) = &u.fixed_point_95 {
+        item(
+            "fixed point",
+            format!("{} mm along base X, Y, Z", plus_minus(f)),
+        );
+    }
+    let a = &u.amplification;
+    let rotation = a
+        .rotation_deg_per_mm
+        .map(|r| format!(", rotation up to {r:.3}°"))
+        .unwrap_or_default();
+    item(
+        "geometry",
+        format!(
+            "each mm of touch noise gives up to {:.2} mm of {}{rotation} (one sigma)",
+            a.origin_mm_per_mm,
+            if tool { "tool offset" } else { "origin" }
+        ),
+    );
+    for c in &u.check_points {
+        item(
+            "check point",
+            format!(
+                "{} at [{}]: within {:.3} mm (95%), {} mm along X, Y, Z",
+                c.name,
+                numbers(&c.predicted),
+                c.bound_95,
+                plus_minus(&c.axes_95)
+            ),
+        );
+    }
+    if let Some(n) = &u.noise_estimate {
+        item(
+            "noise",
+            format!(
+                "the residuals show {:.3} mm one sigma ({} degree{} of freedom, p = {:.2})",
+                n.sigma,
+                n.dof,
+                if n.dof == 1 { "" } else { "s" },
+                n.p_value
+            ),
+        );
+    }
+    line(out, "");
+}
+
+fn outlier_lines(out: &mut String, o: &Outliers) {
+    line(
+        out,
+        &format!(
+            "Touch check     {} touches tested, each against the fit of the others ({:.3} mm noise)",
+            o.tested, o.scale
+        ),
+    );
+    if let Some(w) = &o.worst {
+        let verdict = if o.suspects.is_empty() {
+            "it fits"
+        } else {
+            "a suspect"
+        };
+        line(
+            out,
+            &format!(
+                "  worst        {}[{}]: {:.3} mm off (p = {:.2e}): {verdict}",
+                w.role, w.index, w.deviation, w.p_value
+            ),
+        );
+    }
+    for s in &o.suspects {
+        let t = &s.test;
+        line(
+            out,
+            &format!(
+                "  suspect      {}[{}]: {:.3} mm off (p = {:.1e}); without it the result moves \
+                 {:.3} mm, turns {:.3}°, RMS {:.3} mm",
+                t.role,
+                t.index,
+                t.deviation,
+                t.p_value,
+                s.without.moved,
+                s.without.turned_deg,
+                s.without.rms
+            ),
+        );
+        line(
+            out,
+            &format!(
+                "               without it  X,Y,Z,W,P,R  {}",
+                numbers(&s.without.frame.vendors.fanuc)
+            ),
+        );
+    }
+    line(out, "");
+}
+
+fn robust_lines(out: &mut String, r: &RobustFit) {
+    line(
+        out,
+        &format!(
+            "Robust fit      {} pairs kept, {} left out (more than {:.3} mm off; {} triples tried)",
+            r.inliers,
+            r.rejected.len(),
+            r.threshold,
+            r.triples
+        ),
+    );
+    for x in &r.rejected {
+        line(
+            out,
+            &format!("  left out     points[{}]  {:.3} mm", x.index, x.error),
+        );
+    }
+    line(out, "");
+}
+
+fn guidance_lines(out: &mut String, guidance: &[Guidance]) {
+    if guidance.is_empty() {
+        return;
+    }
+    line(out, "Guidance");
+    for g in guidance {
+        line(out, &format!("  - {}", g.message));
+    }
+    line(out, "");
 }
 
 fn line(out: &mut String, text: &str) {

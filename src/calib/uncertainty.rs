@@ -48,7 +48,10 @@ pub const DEFAULT_TOUCH_NOISE_MM: f64 = 0.05;
 const STEP_MM: f64 = 1e-3;
 
 /// Eigenvalues below this fraction of the largest count as zero (rank of a covariance).
-const RANK_TOLERANCE: f64 = 1e-10;
+/// The residual covariance of a least-squares fit is a projection (eigenvalues 1 and 0);
+/// evaluated at noisy touches, its zero eigenvalues become (residual / lever)², about
+/// 1e-10, which must not count as degrees of freedom.
+const RANK_TOLERANCE: f64 = 1e-6;
 
 /// The covariance of a layout's estimate.
 #[derive(Debug, Clone, Copy, PartialEq)]
