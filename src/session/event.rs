@@ -4,6 +4,8 @@
 //! their state by applying the same events in the same order (see [`super::SessionState`]).
 //! Lengths are in mm, angles in degrees, poses 4x4 row-major matrices in mm (design.md).
 
+use std::collections::BTreeMap;
+
 use serde::{Deserialize, Serialize};
 
 /// The journal format this build writes and reads.
@@ -101,6 +103,10 @@ pub struct Start {
     /// The nominal side of the points file: `{"nominal": {...}}`, `{"nominal_frame": [[...]]}`
     /// or `{}` (identity).
     pub nominal: serde_json::Map<String, serde_json::Value>,
+    /// Where the nominal part has the features to touch (role → points, base, mm), for the
+    /// hints and the simulator; where a role has none, its nominal points are used.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub targets: BTreeMap<String, Vec<[f64; 3]>>,
     /// Known points for the verify touch.
     #[serde(default)]
     pub verify_points: Vec<KnownPoint>,
@@ -195,4 +201,19 @@ pub struct UploadVerified {
     pub angle_error_deg: f64,
     /// Whether the read-back is within the tolerance.
     pub ok: bool,
+}
+
+impl Start {
+    /// The features to touch per role: the explicit targets, or else the nominal points.
+    pub fn feature_targets(&self) -> BTreeMap<String, Vec<[f64; 3]>> {
+        let mut targets = self.targets.clone();
+        if let Some(points) = self.nominal.get("nominal").and_then(|n| n.as_object()) {
+            for (role, list) in points {
+                if let Ok(list) = serde_json::from_value::<Vec<[f64; 3]>>(list.clone()) {
+                    targets.entry(role.clone()).or_insert(list);
+                }
+            }
+        }
+        targets
+    }
 }

@@ -283,6 +283,7 @@ mod tests {
             },
             method: "three-point".into(),
             nominal: serde_json::Map::new(),
+            targets: Default::default(),
             verify_points: vec![],
             stillness: Stillness::default(),
             frame_number: 1,

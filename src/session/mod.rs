@@ -2,12 +2,27 @@
 //!
 //! Every step of a session is an [`Event`] appended to the [`Journal`] and synced to disk before
 //! it is shown as done; the live session, `--resume` and `replay` rebuild their state by applying
-//! the same events, so a resumed or replayed session is the live one, bit for bit.
+//! the same events ([`SessionState::apply`]), so a resumed or replayed session is the live one,
+//! bit for bit. Time comes in with the joint snapshots ([`Sample`]); the session has no clock.
 
+mod calib_bridge;
+pub mod error;
 pub mod event;
 pub mod journal;
+pub mod live;
+pub mod plan;
+pub mod result_view;
+pub mod sample;
+pub mod state;
 pub mod still;
+pub mod upload;
 
+pub use error::SessionError;
 pub use event::Event;
 pub use journal::{Journal, JournalError};
+pub use live::{Captured, Session};
+pub use plan::{Aim, Plan, RolePlan, Target};
+pub use result_view::ResultView;
+pub use sample::Sample;
+pub use state::SessionState;
 pub use still::StillDetector;

@@ -1,0 +1,66 @@
+//! What can go wrong in a session, in words that tell the operator what to do.
+
+use super::journal::JournalError;
+use super::result_view::ResultViewError;
+
+/// A session error.
+#[derive(Debug, thiserror::Error)]
+pub enum SessionError {
+    /// The journal could not be written or read.
+    #[error(transparent)]
+    Journal(#[from] JournalError),
+    /// A journal event that does not fit the session so far.
+    #[error("journal event {number} (`{event}`): {message}")]
+    Event {
+        /// 1-based number of the event (= its line when the journal has no blank lines).
+        number: usize,
+        /// The event's name.
+        event: &'static str,
+        /// What does not fit.
+        message: String,
+    },
+    /// The method is not one the station knows.
+    #[error(
+        "unknown method `{0}` (one of: three-point, four-point, orthogonal-planes, circle-datum, best-fit, tcp)"
+    )]
+    Method(String),
+    /// No joint snapshot has arrived yet (or the link failed since the last one).
+    #[error("no live position from the controller yet: check the link")]
+    NoSample,
+    /// The arm moves; a touch is taken only when it stands still.
+    #[error("the arm is moving: hold it still for {hold_s:.1} s (still for {still_for:.1} s)")]
+    NotStill {
+        /// How long it has stood still so far (s).
+        still_for: f64,
+        /// How long it must (s).
+        hold_s: f64,
+    },
+    /// Every touch of the plan is there and nothing else was chosen.
+    #[error(
+        "nothing to touch: every role is complete (choose a role for one more touch, or verify)"
+    )]
+    NothingToTouch,
+    /// A touch for a role that is full.
+    #[error("role `{role}` takes at most {max} touches")]
+    RoleFull {
+        /// The role.
+        role: String,
+        /// Its maximum.
+        max: usize,
+    },
+    /// The step needs a result first.
+    #[error("no result yet: touch every role its minimum number of times first")]
+    NoResult,
+    /// The calibration refused the touches.
+    #[error("cannot solve: {0}")]
+    Solve(String),
+    /// A result that lacks what the step needs.
+    #[error(transparent)]
+    Result(#[from] ResultViewError),
+    /// An upload that cannot be done or failed.
+    #[error("upload: {0}")]
+    Upload(String),
+    /// The controller link failed.
+    #[error("controller: {0}")]
+    Link(String),
+}

@@ -1,0 +1,257 @@
+//! The live session: the state, its journal, and the arm's latest position.
+//!
+//! Every step goes the same way: the event is checked against the state, appended to the
+//! journal and synced, and only then applied; a step that returns `Ok` is on disk.
+
+use std::path::Path;
+
+use nalgebra::Isometry3;
+
+use super::error::SessionError;
+use super::event::{Capture, Event, Redo, Start, UploadVerified, UploadWritten};
+use super::journal::Journal;
+use super::plan::{Aim, Target};
+use super::sample::Sample;
+use super::state::SessionState;
+use super::still::StillDetector;
+use super::upload::{FrameCheck, verdict};
+use crate::pose::matrix_rows;
+
+/// A teach session in progress.
+#[derive(Debug)]
+pub struct Session {
+    state: SessionState,
+    journal: Journal,
+    still: StillDetector,
+    latest: Option<Sample>,
+    aim: Aim,
+    solve_error: Option<String>,
+}
+
+/// What a capture took.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Captured {
+    /// A touch of a role.
+    Touch {
+        /// The role's name.
+        role: String,
+        /// The touch's index in the role.
+        index: usize,
+    },
+    /// A verify touch, with its error (mm).
+    Verify {
+        /// The known point.
+        name: String,
+        /// The distance from where the result puts the point (mm).
+        error: f64,
+    },
+}
+
+impl Session {
+    /// Starts a new session with a new journal at `path` (never overwrites one).
+    pub fn create(path: &Path, start: Start) -> Result<Self, SessionError> {
+        let state = SessionState::new(start.clone())?;
+        let journal = Journal::create(path, &Event::Start(start))?;
+        Ok(Self::with(state, journal))
+    }
+
+    /// Continues the session journaled at `path`: every event in it is applied again, and a
+    /// result that the crash kept from being written is computed now.
+    pub fn resume(path: &Path) -> Result<Self, SessionError> {
+        let (journal, events) = Journal::resume(path)?;
+        let state = SessionState::from_events(&events)?;
+        let mut session = Self::with(state, journal);
+        if session.state.result().is_none() {
+            session.solve()?;
+        }
+        Ok(session)
+    }
+
+    fn with(state: SessionState, journal: Journal) -> Self {
+        let still = StillDetector::new(state.start().stillness);
+        Self {
+            state,
+            journal,
+            still,
+            latest: None,
+            aim: Aim::Auto,
+            solve_error: None,
+        }
+    }
+
+    /// Checks an event against the state, makes it durable, then applies it.
+    fn commit(&mut self, event: Event) -> Result<(), SessionError> {
+        let mut next = self.state.clone();
+        next.apply(&event)?;
+        self.journal.append(&event)?;
+        self.state = next;
+        Ok(())
+    }
+
+    /// Solves the touches as they stand and journals the result; a refusal by the calibration
+    /// is kept for the operator to see (see [`Session::solve_error`]).
+    fn solve(&mut self) -> Result<(), SessionError> {
+        self.solve_error = None;
+        match self.state.solve() {
+            None => Ok(()),
+            Some(Ok(result)) => self.commit(Event::Result(result)),
+            Some(Err(err)) => {
+                self.solve_error = Some(err.to_string());
+                Ok(())
+            }
+        }
+    }
+
+    /// Takes the arm's latest position.
+    pub fn observe(&mut self, sample: Sample) {
+        self.still.observe(sample.at, &sample.joints);
+        self.latest = Some(sample);
+    }
+
+    /// The link failed: no position is known until the next snapshot.
+    pub fn link_lost(&mut self) {
+        self.still.reset();
+        self.latest = None;
+    }
+
+    /// The arm's latest position.
+    pub fn latest(&self) -> Option<&Sample> {
+        self.latest.as_ref()
+    }
+
+    /// The stillness detector (is the arm still, and for how long).
+    pub fn stillness(&self) -> &StillDetector {
+        &self.still
+    }
+
+    /// Chooses what the next touch is for.
+    pub fn aim(&mut self, aim: Aim) {
+        self.aim = aim;
+    }
+
+    /// What the next touch is for.
+    pub fn target(&self) -> Target {
+        self.state.target(self.aim)
+    }
+
+    /// Captures the arm's position for the current target, if it stands still.
+    pub fn capture(&mut self) -> Result<Captured, SessionError> {
+        let sample = self.latest.as_ref().ok_or(SessionError::NoSample)?;
+        if !self.still.is_still() {
+            return Err(SessionError::NotStill {
+                still_for: self.still.still_for(),
+                hold_s: self.still.rule().hold_s,
+            });
+        }
+        let touch = sample.touch();
+        match self.target() {
+            Target::Touch { role, index } => {
+                let role = self.state.plan().roles[role].name.clone();
+                self.commit(Event::Capture(Capture {
+                    role: role.clone(),
+                    index,
+                    touch,
+                }))?;
+                self.aim = Aim::Auto;
+                self.solve()?;
+                Ok(Captured::Touch { role, index })
+            }
+            Target::Verify(known) => {
+                let verify = self.state.verify(known, touch)?;
+                let captured = Captured::Verify {
+                    name: verify.name.clone(),
+                    error: verify.error,
+                };
+                self.commit(Event::Verify(verify))?;
+                self.aim = Aim::Auto;
+                Ok(captured)
+            }
+            Target::Nothing => Err(SessionError::NothingToTouch),
+        }
+    }
+
+    /// Throws a touch away so that it is taken again; the result is computed again without it.
+    pub fn redo(&mut self, role: usize, index: usize) -> Result<(), SessionError> {
+        let name = self
+            .state
+            .plan()
+            .roles
+            .get(role)
+            .map(|r| r.name.clone())
+            .ok_or(SessionError::NothingToTouch)?;
+        self.commit(Event::Redo(Redo { role: name, index }))?;
+        self.solve()
+    }
+
+    /// The user frame number and the frame an upload would write now.
+    pub fn upload_frame(&self) -> Result<(u16, Isometry3<f64>), SessionError> {
+        let view = self.state.view().ok_or(SessionError::NoResult)?;
+        if view.measured_frame.is_none() && view.tool.is_some() {
+            return Err(SessionError::Upload(
+                "the tcp method finds a tool, not a user frame: enter it as the cell's tool, \
+                 or export it with `teach-station export`"
+                    .to_string(),
+            ));
+        }
+        Ok((self.state.start().frame_number, view.measured_frame()?))
+    }
+
+    /// Journals a frame written to the controller (call right after the write succeeded).
+    pub fn record_written(
+        &mut self,
+        frame_number: u16,
+        old: Option<&Isometry3<f64>>,
+        new: &Isometry3<f64>,
+    ) -> Result<(), SessionError> {
+        self.commit(Event::UploadWritten(UploadWritten {
+            frame_number,
+            old: old.map(matrix_rows),
+            new: matrix_rows(new),
+        }))
+    }
+
+    /// Journals the read-back of the last write, and whether it matches what was written.
+    pub fn record_read_back(
+        &mut self,
+        read_back: &Isometry3<f64>,
+    ) -> Result<UploadVerified, SessionError> {
+        let written = self
+            .state
+            .uploads()
+            .last()
+            .filter(|u| u.verified.is_none())
+            .map(|u| u.written.clone())
+            .ok_or_else(|| SessionError::Upload("nothing was written to read back".into()))?;
+        let new = crate::pose::isometry_from_rows(&written.new, "the written frame")
+            .map_err(|err| SessionError::Upload(err.to_string()))?;
+        let FrameCheck {
+            position_error,
+            angle_error_deg,
+            ok,
+        } = verdict(&new, read_back);
+        let verified = UploadVerified {
+            frame_number: written.frame_number,
+            read_back: matrix_rows(read_back),
+            position_error,
+            angle_error_deg,
+            ok,
+        };
+        self.commit(Event::UploadVerified(verified.clone()))?;
+        Ok(verified)
+    }
+
+    /// The state.
+    pub fn state(&self) -> &SessionState {
+        &self.state
+    }
+
+    /// Why the touches could not be solved, if the calibration refused them.
+    pub fn solve_error(&self) -> Option<&str> {
+        self.solve_error.as_deref()
+    }
+
+    /// The journal's path.
+    pub fn journal_path(&self) -> &Path {
+        self.journal.path()
+    }
+}

@@ -1,0 +1,390 @@
+//! The state of a session, rebuilt from its events: pure, no I/O, no clock.
+//!
+//! [`SessionState::apply`] is the only way the state changes; the live session applies each
+//! event right after the journal has it on disk, `--resume` and `replay` apply the journal's.
+
+use nalgebra::{Isometry3, Point3};
+
+use super::calib_bridge;
+use super::error::SessionError;
+use super::event::{
+    Capture, Event, Redo, SolveResult, Start, Touch, UploadVerified, UploadWritten, Verify,
+};
+use super::plan::{Aim, Plan, Target};
+use super::result_view::ResultView;
+use crate::pose::isometry_from_rows;
+
+/// The roles whose touches are flange poses rather than tool-tip points.
+const FLANGE_POSE_ROLE: &str = "flange_poses";
+
+/// One upload: what was written, and the read-back once it came.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Upload {
+    /// The write.
+    pub written: UploadWritten,
+    /// The read-back and its verdict.
+    pub verified: Option<UploadVerified>,
+}
+
+/// Everything a session holds.
+#[derive(Debug, Clone)]
+pub struct SessionState {
+    start: Start,
+    plan: Plan,
+    touches: Vec<Vec<Option<Touch>>>,
+    verifies: Vec<Verify>,
+    result: Option<SolveResult>,
+    view: Option<ResultView>,
+    uploads: Vec<Upload>,
+    events: usize,
+}
+
+fn finite(touch: &Touch) -> bool {
+    touch
+        .joints
+        .iter()
+        .chain(&touch.tcp)
+        .chain(&touch.approach)
+        .chain(touch.flange.iter().flatten())
+        .all(|v| v.is_finite())
+}
+
+impl SessionState {
+    /// The state right after the `start` event.
+    pub fn new(start: Start) -> Result<Self, SessionError> {
+        let plan = Plan::new(
+            calib_bridge::roles(&start.method)?,
+            &start.feature_targets(),
+        );
+        let touches = vec![Vec::new(); plan.roles.len()];
+        Ok(Self {
+            start,
+            plan,
+            touches,
+            verifies: Vec::new(),
+            result: None,
+            view: None,
+            uploads: Vec::new(),
+            events: 1,
+        })
+    }
+
+    /// The state after all these events (the first must be `start`).
+    pub fn from_events(events: &[Event]) -> Result<Self, SessionError> {
+        let Some(Event::Start(start)) = events.first() else {
+            return Err(SessionError::Event {
+                number: 1,
+                event: events.first().map_or("none", Event::name),
+                message: "a session begins with `start`".to_string(),
+            });
+        };
+        let mut state = Self::new(start.clone())?;
+        for event in &events[1..] {
+            state.apply(event)?;
+        }
+        Ok(state)
+    }
+
+    fn misfit(&self, event: &Event, message: String) -> SessionError {
+        SessionError::Event {
+            number: self.events + 1,
+            event: event.name(),
+            message,
+        }
+    }
+
+    fn role_of(&self, event: &Event, name: &str) -> Result<usize, SessionError> {
+        self.plan.role_index(name).ok_or_else(|| {
+            self.misfit(
+                event,
+                format!("method `{}` has no role `{name}`", self.start.method),
+            )
+        })
+    }
+
+    /// Applies one event; an event that does not fit leaves the state as it was.
+    pub fn apply(&mut self, event: &Event) -> Result<(), SessionError> {
+        match event {
+            Event::Start(_) => return Err(self.misfit(event, "a second `start`".to_string())),
+            Event::Capture(Capture { role, index, touch }) => {
+                let r = self.role_of(event, role)?;
+                if !finite(touch) {
+                    return Err(self.misfit(event, "a value is not a finite number".to_string()));
+                }
+                let slots = &self.touches[r];
+                let fits = match slots.get(*index) {
+                    Some(slot) => slot.is_none(),
+                    None => *index == slots.len() && self.plan.roles[r].has_room(slots.len()),
+                };
+                if !fits {
+                    return Err(self.misfit(
+                        event,
+                        format!(
+                            "touch {role} #{} is already there or out of order",
+                            index + 1
+                        ),
+                    ));
+                }
+                let slots = &mut self.touches[r];
+                if *index == slots.len() {
+                    slots.push(Some(touch.clone()));
+                } else {
+                    slots[*index] = Some(touch.clone());
+                }
+                self.clear_result();
+            }
+            Event::Redo(Redo { role, index }) => {
+                let r = self.role_of(event, role)?;
+                match self.touches[r].get_mut(*index) {
+                    Some(slot @ Some(_)) => *slot = None,
+                    _ => {
+                        return Err(
+                            self.misfit(event, format!("no touch {role} #{} to redo", index + 1))
+                        );
+                    }
+                }
+                self.clear_result();
+            }
+            Event::Verify(verify) => self.verifies.push(verify.clone()),
+            Event::Result(result) => {
+                let view = ResultView::of(&result.solution)
+                    .map_err(|err| self.misfit(event, err.to_string()))?;
+                self.view = Some(view);
+                self.result = Some(result.clone());
+            }
+            Event::UploadWritten(written) => self.uploads.push(Upload {
+                written: written.clone(),
+                verified: None,
+            }),
+            Event::UploadVerified(verified) => match self.uploads.last_mut() {
+                Some(upload)
+                    if upload.verified.is_none()
+                        && upload.written.frame_number == verified.frame_number =>
+                {
+                    upload.verified = Some(verified.clone());
+                }
+                _ => {
+                    return Err(self.misfit(
+                        event,
+                        format!(
+                            "no write to user frame {} before this read-back",
+                            verified.frame_number
+                        ),
+                    ));
+                }
+            },
+        }
+        self.events += 1;
+        Ok(())
+    }
+
+    fn clear_result(&mut self) {
+        self.result = None;
+        self.view = None;
+    }
+
+    /// The `start` event.
+    pub fn start(&self) -> &Start {
+        &self.start
+    }
+
+    /// The plan.
+    pub fn plan(&self) -> &Plan {
+        &self.plan
+    }
+
+    /// The touch slots of each role (None: thrown away, to be taken again).
+    pub fn touches(&self) -> &[Vec<Option<Touch>>] {
+        &self.touches
+    }
+
+    /// The verify touches, in order.
+    pub fn verifies(&self) -> &[Verify] {
+        &self.verifies
+    }
+
+    /// The result for the touches as they stand, if there is one.
+    pub fn result(&self) -> Option<&SolveResult> {
+        self.result.as_ref()
+    }
+
+    /// The parts of the result the session reads.
+    pub fn view(&self) -> Option<&ResultView> {
+        self.view.as_ref()
+    }
+
+    /// The uploads, in order.
+    pub fn uploads(&self) -> &[Upload] {
+        &self.uploads
+    }
+
+    /// How many events the state was built from.
+    pub fn event_count(&self) -> usize {
+        self.events
+    }
+
+    /// How many touches a role has (the slots that are filled).
+    pub fn count(&self, role: usize) -> usize {
+        self.touches[role].iter().flatten().count()
+    }
+
+    /// All touches taken, over every role.
+    pub fn total_touches(&self) -> usize {
+        (0..self.touches.len()).map(|r| self.count(r)).sum()
+    }
+
+    /// Whether every role has its minimum number of touches.
+    pub fn minimum_met(&self) -> bool {
+        self.plan
+            .roles
+            .iter()
+            .enumerate()
+            .all(|(r, role)| self.count(r) >= role.min)
+    }
+
+    /// The first touch of the plan that is still missing (role, index).
+    pub fn next_missing(&self) -> Option<(usize, usize)> {
+        self.plan.roles.iter().enumerate().find_map(|(r, role)| {
+            let slots = &self.touches[r];
+            (0..slots.len().max(role.min))
+                .find(|&i| slots.get(i).is_none_or(Option::is_none))
+                .map(|i| (r, i))
+        })
+    }
+
+    /// What the next touch is for, given what the operator aimed at.
+    pub fn target(&self, aim: Aim) -> Target {
+        if let Some((role, index)) = self.next_missing() {
+            return Target::Touch { role, index };
+        }
+        let verifiable = |i: usize| self.result.is_some() && i < self.start.verify_points.len();
+        match aim {
+            Aim::Extra(r)
+                if r < self.plan.roles.len()
+                    && self.plan.roles[r].has_room(self.touches[r].len()) =>
+            {
+                Target::Touch {
+                    role: r,
+                    index: self.touches[r].len(),
+                }
+            }
+            Aim::Verify(i) if verifiable(i) => Target::Verify(i),
+            Aim::Auto => (0..self.start.verify_points.len())
+                .find(|&i| verifiable(i) && !self.verified(i))
+                .map_or(Target::Nothing, Target::Verify),
+            _ => Target::Nothing,
+        }
+    }
+
+    fn verified(&self, known: usize) -> bool {
+        let name = &self.start.verify_points[known].name;
+        self.verifies.iter().any(|v| &v.name == name)
+    }
+
+    /// The position of touch `slot` of role `role` among the role's filled slots (the index the
+    /// result's residuals use).
+    pub fn point_index(&self, role: usize, slot: usize) -> Option<usize> {
+        let slots = &self.touches[role];
+        slots.get(slot)?.as_ref()?;
+        Some(slots[..slot].iter().flatten().count())
+    }
+
+    /// The residual of one touch in the current result (mm).
+    pub fn residual(&self, role: usize, slot: usize) -> Option<f64> {
+        let index = self.point_index(role, slot)?;
+        let name = &self.plan.roles[role].name;
+        self.view
+            .as_ref()?
+            .residuals
+            .per_point
+            .iter()
+            .find_map(|p| (p.role == *name && p.index == index).then_some(p.error))
+    }
+
+    /// The points file (design.md's document) for the touches as they stand.
+    pub fn points_file(&self) -> serde_json::Value {
+        let mut measured = serde_json::Map::new();
+        for (r, role) in self.plan.roles.iter().enumerate() {
+            let touches = self.touches[r].iter().flatten();
+            let list: Vec<serde_json::Value> = if role.name == FLANGE_POSE_ROLE {
+                touches.map(|t| serde_json::json!(t.flange)).collect()
+            } else {
+                touches.map(|t| serde_json::json!(t.tcp)).collect()
+            };
+            measured.insert(role.name.clone(), serde_json::Value::Array(list));
+        }
+        let mut doc = serde_json::Map::new();
+        doc.insert("method".into(), self.start.method.clone().into());
+        doc.insert("units".into(), "mm".into());
+        for (key, value) in &self.start.nominal {
+            doc.insert(key.clone(), value.clone());
+        }
+        if self.start.method == "best-fit" {
+            self.pair_nominal_with_touches(&mut doc);
+        }
+        doc.insert("measured".into(), serde_json::Value::Object(measured));
+        serde_json::Value::Object(doc)
+    }
+
+    /// best-fit pairs `nominal.points[i]` with `measured.points[i]`: keep the nominal points of
+    /// the slots that hold a touch, so that a touch thrown away does not shift the pairs.
+    fn pair_nominal_with_touches(&self, doc: &mut serde_json::Map<String, serde_json::Value>) {
+        let Some(points) = doc
+            .get_mut("nominal")
+            .and_then(|n| n.get_mut("points"))
+            .and_then(|p| p.as_array_mut())
+        else {
+            return;
+        };
+        let slots = &self.touches[0];
+        let kept: Vec<serde_json::Value> = points
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| slots.get(*i).is_some_and(Option::is_some))
+            .map(|(_, p)| p.clone())
+            .collect();
+        *points = kept;
+    }
+
+    /// Solves the touches as they stand; None while a role lacks its minimum.
+    pub fn solve(&self) -> Option<Result<SolveResult, SessionError>> {
+        self.minimum_met().then(|| {
+            let solution = calib_bridge::solve(&self.points_file())?;
+            ResultView::of(&solution)?;
+            Ok(SolveResult {
+                touches: self.total_touches(),
+                solution,
+            })
+        })
+    }
+
+    /// The verify event for a touch on known point `known`: where the result says the point
+    /// is, and how far the touch is from there.
+    pub fn verify(&self, known: usize, touch: Touch) -> Result<Verify, SessionError> {
+        let view = self.view.as_ref().ok_or(SessionError::NoResult)?;
+        let point = self
+            .start
+            .verify_points
+            .get(known)
+            .ok_or(SessionError::NothingToTouch)?;
+        let (expected, measured) = match view.fixed_point {
+            // tcp: the verify touch is the fixed point once more, through the tool just found.
+            Some(fixed) => {
+                let flange = isometry_from_rows(&touch.flange, "the verify touch's flange")
+                    .map_err(|err| SessionError::Solve(err.to_string()))?;
+                let tip: Isometry3<f64> = flange * view.tool()?;
+                (Point3::from(fixed), Point3::from(tip.translation.vector))
+            }
+            None => (
+                view.predict(&Point3::from(point.nominal))?,
+                Point3::from(touch.tcp),
+            ),
+        };
+        Ok(Verify {
+            name: point.name.clone(),
+            expected: expected.coords.into(),
+            error: (measured - expected).norm(),
+            touch,
+        })
+    }
+}
