@@ -24,6 +24,14 @@ pub enum SessionError {
         "unknown method `{0}` (one of: three-point, four-point, orthogonal-planes, circle-datum, best-fit, tcp)"
     )]
     Method(String),
+    /// The cell has no nominal part for the method.
+    #[error("cell offers no `{method}` (it offers: {offered})")]
+    MethodNotOffered {
+        /// The method asked for.
+        method: String,
+        /// The methods the cell offers.
+        offered: String,
+    },
     /// No joint snapshot has arrived yet (or the link failed since the last one).
     #[error("no live position from the controller yet: check the link")]
     NoSample,

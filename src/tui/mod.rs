@@ -1,1 +1,15 @@
 //! The terminal UI: model / update / view over the teach session.
+//!
+//! [`model::Model`] is what the screen shows; [`update::update`] turns a key, a joint snapshot or
+//! a controller answer into a changed model and the [`update::Effect`]s the runtime carries out;
+//! [`view::view`] draws the model and nothing else, so every screen is tested on ratatui's
+//! `TestBackend`. No math and no protocol code here: that is the session's and the drivers'.
+
+pub mod keys;
+pub mod model;
+pub mod update;
+pub mod view;
+
+pub use model::{CellInfo, Model};
+pub use update::{Effect, Msg, update};
+pub use view::view;

@@ -1,0 +1,69 @@
+//! What a session is started from: the cell, and the nominal part for each method it offers.
+
+use std::collections::BTreeMap;
+
+use super::error::SessionError;
+use super::event::{CellRef, JOURNAL_VERSION, KnownPoint, Start, Stillness};
+
+/// The nominal part as one method sees it.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct MethodSetup {
+    /// The nominal side of the points file (`{"nominal": {...}}`, `{"nominal_frame": ...}`, `{}`).
+    pub nominal: serde_json::Map<String, serde_json::Value>,
+    /// Where to touch, per role, where `nominal` has no points (base, mm).
+    pub targets: BTreeMap<String, Vec<[f64; 3]>>,
+    /// Known points for the verify touch.
+    pub verify_points: Vec<KnownPoint>,
+}
+
+/// Everything needed to start a session on a cell.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Setup {
+    /// The cell.
+    pub cell: CellRef,
+    /// When a touch may be captured.
+    pub stillness: Stillness,
+    /// The user frame number results are uploaded to.
+    pub frame_number: u16,
+    /// The methods the cell offers, by name, each with its nominal part.
+    pub methods: BTreeMap<String, MethodSetup>,
+}
+
+impl Setup {
+    /// The method names the cell offers, in the order of design.md's table.
+    pub fn method_names(&self) -> Vec<&str> {
+        const ORDER: [&str; 6] = [
+            "three-point",
+            "four-point",
+            "orthogonal-planes",
+            "circle-datum",
+            "best-fit",
+            "tcp",
+        ];
+        let mut names: Vec<&str> = self.methods.keys().map(String::as_str).collect();
+        names.sort_by_key(|n| ORDER.iter().position(|o| o == n).unwrap_or(ORDER.len()));
+        names
+    }
+
+    /// The `start` event of a session with `method`, begun at `started` (wall-clock text).
+    pub fn start(&self, method: &str, started: &str) -> Result<Start, SessionError> {
+        let part = self
+            .methods
+            .get(method)
+            .ok_or_else(|| SessionError::MethodNotOffered {
+                method: method.to_string(),
+                offered: self.method_names().join(", "),
+            })?;
+        Ok(Start {
+            version: JOURNAL_VERSION,
+            started: started.to_string(),
+            cell: self.cell.clone(),
+            method: method.to_string(),
+            nominal: part.nominal.clone(),
+            targets: part.targets.clone(),
+            verify_points: part.verify_points.clone(),
+            stillness: self.stillness,
+            frame_number: self.frame_number,
+        })
+    }
+}

@@ -1,0 +1,177 @@
+//! The TUI's model: everything the screen shows, and nothing else.
+
+use std::path::PathBuf;
+
+use nalgebra::Isometry3;
+
+use crate::session::event::UploadVerified;
+use crate::session::{Sample, Session, Setup};
+
+/// What the TUI knows of the cell.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CellInfo {
+    /// The cell's name.
+    pub name: String,
+    /// The controller link, as the driver describes it.
+    pub link: String,
+    /// The robot's joint names, in chain order.
+    pub joint_names: Vec<String>,
+    /// Whether the controller is the simulated one (then `g` moves it to the feature).
+    pub simulated: bool,
+}
+
+/// Which screen is up.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Screen {
+    /// Choosing the method (the cell is shown too).
+    Method {
+        /// The method under the cursor, by position in [`Setup::method_names`].
+        choice: usize,
+    },
+    /// Touching the part.
+    Teach,
+}
+
+/// Where an upload stands.
+#[derive(Debug, Clone, PartialEq)]
+pub enum UploadStage {
+    /// No upload going on.
+    Idle,
+    /// Reading what the controller holds now, to show it beside the new frame.
+    Reading {
+        /// The user frame number.
+        frame_number: u16,
+        /// The frame to write.
+        new: Isometry3<f64>,
+    },
+    /// Waiting for the operator to confirm with `y`.
+    Confirm {
+        /// The user frame number.
+        frame_number: u16,
+        /// What the controller holds now (None if it could not tell).
+        old: Option<Isometry3<f64>>,
+        /// The frame to write.
+        new: Isometry3<f64>,
+    },
+    /// Written and being read back.
+    Writing {
+        /// The user frame number.
+        frame_number: u16,
+        /// What the controller held before.
+        old: Option<Isometry3<f64>>,
+        /// The frame being written.
+        new: Isometry3<f64>,
+    },
+    /// Read back and compared.
+    Done(UploadVerified),
+    /// It failed; nothing is known to be written unless the journal says so.
+    Failed(String),
+}
+
+/// The state of the controller link.
+#[derive(Debug, Clone, PartialEq)]
+pub enum LinkStatus {
+    /// No snapshot yet.
+    Connecting,
+    /// Snapshots arrive.
+    Live,
+    /// The last read failed (the feed keeps trying).
+    Fault(String),
+}
+
+/// How a message at the bottom is meant.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Level {
+    /// Something done.
+    Done,
+    /// Information.
+    Info,
+    /// Something refused or failed.
+    Error,
+}
+
+/// The TUI's whole state.
+#[derive(Debug)]
+pub struct Model {
+    /// The cell.
+    pub cell: CellInfo,
+    /// What sessions start from.
+    pub setup: Setup,
+    /// The journal a new session writes (None: `sessions/<timestamp>-<method>.jsonl`).
+    pub journal: Option<PathBuf>,
+    /// Wall-clock time the TUI started (s since the Unix epoch), for the journal's name.
+    pub started_unix: u64,
+    /// The screen.
+    pub screen: Screen,
+    /// The session, once the method is chosen.
+    pub session: Option<Session>,
+    /// The latest live position (also before a session exists).
+    pub live: Option<Sample>,
+    /// The row selected in the touch list.
+    pub selected: usize,
+    /// The help overlay is up.
+    pub help: bool,
+    /// The upload.
+    pub upload: UploadStage,
+    /// The message line.
+    pub message: Option<(Level, String)>,
+    /// The controller link.
+    pub link: LinkStatus,
+    /// The jog step (mm).
+    pub jog_step_mm: f64,
+    /// The operator asked to quit.
+    pub quit: bool,
+}
+
+impl Model {
+    /// A model on the method screen.
+    pub fn new(cell: CellInfo, setup: Setup, journal: Option<PathBuf>, started_unix: u64) -> Self {
+        Self {
+            cell,
+            setup,
+            journal,
+            started_unix,
+            screen: Screen::Method { choice: 0 },
+            session: None,
+            live: None,
+            selected: 0,
+            help: false,
+            upload: UploadStage::Idle,
+            message: None,
+            link: LinkStatus::Connecting,
+            jog_step_mm: 1.0,
+            quit: false,
+        }
+    }
+
+    /// A model on the teach screen of a session already under way (`--method`, `--resume`).
+    pub fn with_session(mut self, session: Session) -> Self {
+        self.session = Some(session);
+        self.screen = Screen::Teach;
+        self
+    }
+
+    /// The rows of the touch list: (role, slot) for every touch taken or asked for.
+    pub fn rows(&self) -> Vec<(usize, usize)> {
+        let Some(session) = &self.session else {
+            return Vec::new();
+        };
+        let state = session.state();
+        state
+            .plan()
+            .roles
+            .iter()
+            .enumerate()
+            .flat_map(|(r, role)| {
+                (0..state.touches()[r].len().max(role.min)).map(move |slot| (r, slot))
+            })
+            .collect()
+    }
+
+    /// The selected row, kept inside the list.
+    pub fn selected_row(&self) -> Option<(usize, usize)> {
+        let rows = self.rows();
+        rows.get(self.selected.min(rows.len().saturating_sub(1)))
+            .copied()
+    }
+}

@@ -1,0 +1,82 @@
+//! The first screen: the cell, and the choice of method.
+
+use ratatui::Frame;
+use ratatui::layout::{Constraint, Layout, Rect};
+use ratatui::style::{Color, Modifier, Style};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{List, ListItem, ListState, Paragraph, Wrap};
+
+use super::panel;
+use crate::tui::model::Model;
+
+/// What each method does, in the operator's words (design.md's table).
+fn describe(method: &str) -> &'static str {
+    match method {
+        "three-point" => {
+            "origin, a point along +X, a point on the +Y side: the pendant's user frame"
+        }
+        "four-point" => "three points to orient, a fourth for an origin the tool cannot orient at",
+        "orthogonal-planes" => "3-2-1: three points on face 1, two on face 2, one on face 3",
+        "circle-datum" => "three or more points round a bore or boss, and one feature for +X",
+        "best-fit" => "reference points paired with their nominal positions, least squares",
+        "tcp" => "one fixed point touched from four or more orientations: the tool offset",
+        _ => "",
+    }
+}
+
+/// Draws the method screen.
+pub fn render(model: &Model, choice: usize, frame: &mut Frame, area: Rect) {
+    let [list_area, cell_area] =
+        Layout::horizontal([Constraint::Percentage(60), Constraint::Percentage(40)]).areas(area);
+    let items: Vec<ListItem> = model
+        .setup
+        .method_names()
+        .into_iter()
+        .map(|name| {
+            ListItem::new(vec![
+                Line::from(Span::styled(
+                    name.to_string(),
+                    Style::new().add_modifier(Modifier::BOLD),
+                )),
+                Line::from(Span::styled(
+                    format!("  {}", describe(name)),
+                    Style::new().fg(Color::Gray),
+                )),
+            ])
+        })
+        .collect();
+    let list = List::new(items)
+        .block(panel("Choose the method (Enter)"))
+        .highlight_symbol("▶ ")
+        .highlight_style(Style::new().fg(Color::Cyan));
+    let mut state = ListState::default().with_selected(Some(choice));
+    frame.render_stateful_widget(list, list_area, &mut state);
+
+    let setup = &model.setup;
+    let journal = model.journal.as_ref().map_or_else(
+        || "sessions/<time>-<method>.jsonl".to_string(),
+        |p| p.display().to_string(),
+    );
+    let lines = vec![
+        Line::from(format!("cell      {}", model.cell.name)),
+        Line::from(format!("file      {}", setup.cell.path)),
+        Line::from(format!(
+            "hash      {}",
+            setup.cell.hash.get(..16).unwrap_or(&setup.cell.hash)
+        )),
+        Line::from(format!("link      {}", model.cell.link)),
+        Line::from(format!("joints    {}", model.cell.joint_names.join(" "))),
+        Line::from(format!("user frame {}", setup.frame_number)),
+        Line::from(format!(
+            "still     within {} deg for {} s",
+            setup.stillness.tolerance_deg, setup.stillness.hold_s
+        )),
+        Line::from(format!("journal   {journal}")),
+    ];
+    frame.render_widget(
+        Paragraph::new(lines)
+            .block(panel("Cell"))
+            .wrap(Wrap { trim: false }),
+        cell_area,
+    );
+}

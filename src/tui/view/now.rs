@@ -1,0 +1,95 @@
+//! The step to do now: what to touch, a hint of where, and whether the arm stands still.
+
+use ratatui::Frame;
+use ratatui::layout::Rect;
+use ratatui::style::{Color, Modifier, Style};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Paragraph, Wrap};
+
+use super::{panel, xyz};
+use crate::session::{Session, Target};
+use crate::tui::model::Model;
+
+fn step_lines(session: &Session) -> Vec<Line<'static>> {
+    let state = session.state();
+    let bold = Style::new().add_modifier(Modifier::BOLD).fg(Color::Cyan);
+    match session.target() {
+        Target::Touch { role, index } => {
+            let plan = &state.plan().roles[role];
+            let count = match plan.max {
+                Some(max) if max == plan.min => format!("{max}"),
+                _ => format!("{}+", plan.min),
+            };
+            let extra = if index >= plan.min { ", one more" } else { "" };
+            let mut lines = vec![
+                Line::from(Span::styled(
+                    format!("Touch {} #{} (of {count}{extra})", plan.name, index + 1),
+                    bold,
+                )),
+                Line::from(format!("  {}", plan.hint)),
+            ];
+            if let Some(near) = plan.target(index) {
+                lines.push(Line::from(format!("  nominal near {}", xyz(&near))));
+            }
+            lines
+        }
+        Target::Verify(i) => {
+            let point = &state.start().verify_points[i];
+            vec![
+                Line::from(Span::styled(format!("Verify: touch {}", point.name), bold)),
+                Line::from(format!("  {}", point.hint)),
+                Line::from(format!("  nominal at {}", xyz(&point.nominal))),
+            ]
+        }
+        Target::Nothing => vec![
+            Line::from(Span::styled("Every touch is there.", bold)),
+            Line::from("  a: one more touch of the selected role   v: verify   u: upload"),
+        ],
+    }
+}
+
+fn stillness_line(session: &Session) -> Line<'static> {
+    let still = session.stillness();
+    if session.latest().is_none() {
+        return Line::from(Span::styled(
+            "arm: no position from the controller",
+            Style::new().fg(Color::Red),
+        ));
+    }
+    if still.is_still() {
+        Line::from(Span::styled(
+            format!("arm: STILL ({:.1} s) - Enter captures", still.still_for()),
+            Style::new().fg(Color::Green).add_modifier(Modifier::BOLD),
+        ))
+    } else {
+        Line::from(Span::styled(
+            format!(
+                "arm: moving - hold still {:.1} s ({:.1} s so far)",
+                still.rule().hold_s,
+                still.still_for()
+            ),
+            Style::new().fg(Color::Yellow),
+        ))
+    }
+}
+
+/// Draws the step panel.
+pub fn render(model: &Model, frame: &mut Frame, area: Rect) {
+    let Some(session) = &model.session else {
+        return;
+    };
+    let mut lines = step_lines(session);
+    lines.push(stillness_line(session));
+    if let Some(err) = session.solve_error() {
+        lines.push(Line::from(Span::styled(
+            err.to_string(),
+            Style::new().fg(Color::Red),
+        )));
+    }
+    frame.render_widget(
+        Paragraph::new(lines)
+            .block(panel("Now"))
+            .wrap(Wrap { trim: false }),
+        area,
+    );
+}

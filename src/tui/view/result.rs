@@ -1,0 +1,106 @@
+//! The result: the frame in every vendor's format, the figures, verify touches, warnings and
+//! the last upload.
+
+use ratatui::Frame;
+use ratatui::layout::Rect;
+use ratatui::style::{Color, Modifier, Style};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Paragraph, Wrap};
+
+use super::{panel, xyz};
+use crate::pose::VendorPoses;
+use crate::session::ResultView;
+use crate::tui::model::Model;
+
+fn frame_lines(view: &ResultView) -> Vec<Line<'static>> {
+    let bold = Style::new().add_modifier(Modifier::BOLD);
+    let mut lines = Vec::new();
+    let mut poses = |title: &str, pose: Option<nalgebra::Isometry3<f64>>| {
+        if let Some(pose) = pose {
+            lines.push(Line::from(Span::styled(title.to_string(), bold)));
+            lines.extend(
+                VendorPoses::of(&pose)
+                    .lines(3)
+                    .into_iter()
+                    .map(|l| Line::from(format!("  {l}"))),
+            );
+        }
+    };
+    poses("measured frame (upload this)", view.measured_frame().ok());
+    poses("tool flange_T_tcp", view.tool().ok());
+    if let Some(p) = view.fixed_point {
+        lines.push(Line::from(format!("fixed point {}", xyz(&p))));
+    }
+    let r = &view.residuals;
+    let sigma = r
+        .sigma_d
+        .map_or(String::new(), |s| format!("   sigma_D {s:.4}"));
+    lines.push(Line::from(format!(
+        "residuals  rms {:.4}   max {:.4}{sigma} mm",
+        r.rms, r.max
+    )));
+    lines
+}
+
+/// Draws the result panel.
+pub fn render(model: &Model, frame: &mut Frame, area: Rect) {
+    let Some(session) = &model.session else {
+        return;
+    };
+    let state = session.state();
+    let mut lines = match (state.view(), state.result()) {
+        (Some(view), Some(result)) => {
+            let mut lines = vec![Line::from(format!(
+                "{} from {} touches",
+                view.method, result.touches
+            ))];
+            lines.extend(frame_lines(view));
+            for w in &view.warnings {
+                let at = match (&w.role, w.index) {
+                    (Some(role), Some(i)) => format!("{role} #{}: ", i + 1),
+                    (Some(role), None) => format!("{role}: "),
+                    _ => String::new(),
+                };
+                lines.push(Line::from(Span::styled(
+                    format!("warning: {at}{}", w.message),
+                    Style::new().fg(Color::Yellow),
+                )));
+            }
+            lines
+        }
+        _ => vec![Line::from("no result yet")],
+    };
+    for v in state.verifies() {
+        lines.push(Line::from(Span::styled(
+            format!("verify {}: {:.3} mm off", v.name, v.error),
+            Style::new().fg(Color::Cyan),
+        )));
+    }
+    if let Some(upload) = state.uploads().last() {
+        let text = match &upload.verified {
+            Some(v) if v.ok => format!(
+                "uploaded user frame {}: read back OK ({:.4} mm, {:.5} deg)",
+                v.frame_number, v.position_error, v.angle_error_deg
+            ),
+            Some(v) => format!(
+                "uploaded user frame {}: read back DIFFERS ({:.4} mm, {:.5} deg)",
+                v.frame_number, v.position_error, v.angle_error_deg
+            ),
+            None => format!(
+                "user frame {} written, not read back yet",
+                upload.written.frame_number
+            ),
+        };
+        let ok = upload.verified.as_ref().is_some_and(|v| v.ok);
+        lines.push(Line::from(Span::styled(
+            text,
+            Style::new().fg(if ok { Color::Green } else { Color::Red }),
+        )));
+    }
+    frame.render_widget(
+        Paragraph::new(lines)
+            .block(panel("Result"))
+            .wrap(Wrap { trim: false }),
+        area,
+    );
+}

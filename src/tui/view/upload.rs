@@ -1,0 +1,106 @@
+//! The upload popup: what will be written over what, the confirmation, the outcome.
+
+use ratatui::Frame;
+use ratatui::layout::{Constraint, Rect};
+use ratatui::style::{Color, Modifier, Style};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Clear, Paragraph, Wrap};
+
+use super::panel;
+use crate::pose::VendorPoses;
+use crate::tui::model::{Model, UploadStage};
+
+fn pose_lines(title: &str, pose: Option<&nalgebra::Isometry3<f64>>) -> Vec<Line<'static>> {
+    let mut lines = vec![Line::from(Span::styled(
+        title.to_string(),
+        Style::new().add_modifier(Modifier::BOLD),
+    ))];
+    match pose {
+        Some(pose) => lines.extend(
+            VendorPoses::of(pose)
+                .lines(3)
+                .into_iter()
+                .take(2)
+                .map(|l| Line::from(format!("  {l}"))),
+        ),
+        None => lines.push(Line::from("  (the controller did not say)")),
+    }
+    lines
+}
+
+/// Draws the popup over `area` while an upload is under way or just finished.
+pub fn render_popup(model: &Model, frame: &mut Frame, area: Rect) {
+    let (title, mut lines) = match &model.upload {
+        UploadStage::Idle => return,
+        UploadStage::Reading { frame_number, .. } => (
+            "Upload",
+            vec![Line::from(format!("reading user frame {frame_number}..."))],
+        ),
+        UploadStage::Confirm {
+            frame_number,
+            old,
+            new,
+        } => {
+            let mut lines = vec![Line::from(Span::styled(
+                format!("Write user frame {frame_number} on {}?", model.cell.link),
+                Style::new().fg(Color::Cyan).add_modifier(Modifier::BOLD),
+            ))];
+            lines.extend(pose_lines("it holds now", old.as_ref()));
+            lines.extend(pose_lines("new", Some(new)));
+            let warnings = model
+                .session
+                .as_ref()
+                .and_then(|s| s.state().view())
+                .map_or(0, |v| v.warnings.len());
+            if warnings > 0 {
+                lines.push(Line::from(Span::styled(
+                    format!("the result has {warnings} warning(s): see Result"),
+                    Style::new().fg(Color::Yellow),
+                )));
+            }
+            lines.push(Line::from(Span::styled(
+                "y: write and verify    n / Esc: cancel",
+                Style::new().add_modifier(Modifier::BOLD),
+            )));
+            ("Upload: confirm", lines)
+        }
+        UploadStage::Writing { frame_number, .. } => (
+            "Upload",
+            vec![Line::from(format!(
+                "writing user frame {frame_number}, then reading it back..."
+            ))],
+        ),
+        UploadStage::Done(v) => (
+            "Upload: done",
+            vec![Line::from(Span::styled(
+                format!(
+                    "user frame {} {}: {:.4} mm, {:.5} deg between written and read back",
+                    v.frame_number,
+                    if v.ok { "verified" } else { "DIFFERS" },
+                    v.position_error,
+                    v.angle_error_deg
+                ),
+                Style::new().fg(if v.ok { Color::Green } else { Color::Red }),
+            ))],
+        ),
+        UploadStage::Failed(text) => (
+            "Upload: failed",
+            vec![Line::from(Span::styled(
+                text.clone(),
+                Style::new().fg(Color::Red),
+            ))],
+        ),
+    };
+    if !matches!(model.upload, UploadStage::Confirm { .. }) {
+        lines.push(Line::from("(u uploads again; the popup stays until then)"));
+    }
+    let height = (lines.len() as u16 + 2).min(area.height);
+    let popup = area.centered(Constraint::Percentage(80), Constraint::Length(height));
+    frame.render_widget(Clear, popup);
+    frame.render_widget(
+        Paragraph::new(lines)
+            .block(panel(title))
+            .wrap(Wrap { trim: false }),
+        popup,
+    );
+}
