@@ -113,7 +113,7 @@ pub struct Start {
     /// When a touch may be captured.
     pub stillness: Stillness,
     /// The user frame number the result is uploaded to.
-    pub frame_number: u16,
+    pub frame_number: u32,
 }
 
 /// Everything the station knew at the moment of a touch.
@@ -181,7 +181,7 @@ pub struct SolveResult {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct UploadWritten {
     /// The user frame number.
-    pub frame_number: u16,
+    pub frame_number: u32,
     /// What the controller held before (None when it could not be read).
     pub old: Option<[[f64; 4]; 4]>,
     /// What was written (the result's `measured_frame`).
@@ -192,13 +192,17 @@ pub struct UploadWritten {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct UploadVerified {
     /// The user frame number.
-    pub frame_number: u16,
+    pub frame_number: u32,
     /// What the controller answered.
     pub read_back: [[f64; 4]; 4],
     /// Distance between the written and the read-back origins (mm).
     pub position_error: f64,
     /// Angle between the written and the read-back orientations (deg).
     pub angle_error_deg: f64,
+    /// How far apart the origins may be, given the link's encoding (mm).
+    pub position_tolerance: f64,
+    /// How far apart the orientations may be, given the link's encoding (deg).
+    pub angle_tolerance_deg: f64,
     /// Whether the read-back is within the tolerance.
     pub ok: bool,
 }

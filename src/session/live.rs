@@ -14,7 +14,8 @@ use super::plan::{Aim, Target};
 use super::sample::Sample;
 use super::state::SessionState;
 use super::still::StillDetector;
-use super::upload::{FrameCheck, verdict};
+use super::upload::verdict;
+use crate::drivers::FrameTolerance;
 use crate::pose::matrix_rows;
 
 /// A teach session in progress.
@@ -184,7 +185,7 @@ impl Session {
     }
 
     /// The user frame number and the frame an upload would write now.
-    pub fn upload_frame(&self) -> Result<(u16, Isometry3<f64>), SessionError> {
+    pub fn upload_frame(&self) -> Result<(u32, Isometry3<f64>), SessionError> {
         let view = self.state.view().ok_or(SessionError::NoResult)?;
         if view.measured_frame.is_none() && view.tool.is_some() {
             return Err(SessionError::Upload(
@@ -199,7 +200,7 @@ impl Session {
     /// Journals a frame written to the controller (call right after the write succeeded).
     pub fn record_written(
         &mut self,
-        frame_number: u16,
+        frame_number: u32,
         old: Option<&Isometry3<f64>>,
         new: &Isometry3<f64>,
     ) -> Result<(), SessionError> {
@@ -214,6 +215,7 @@ impl Session {
     pub fn record_read_back(
         &mut self,
         read_back: &Isometry3<f64>,
+        tolerance: &FrameTolerance,
     ) -> Result<UploadVerified, SessionError> {
         let written = self
             .state
@@ -224,18 +226,7 @@ impl Session {
             .ok_or_else(|| SessionError::Upload("nothing was written to read back".into()))?;
         let new = crate::pose::isometry_from_rows(&written.new, "the written frame")
             .map_err(|err| SessionError::Upload(err.to_string()))?;
-        let FrameCheck {
-            position_error,
-            angle_error_deg,
-            ok,
-        } = verdict(&new, read_back);
-        let verified = UploadVerified {
-            frame_number: written.frame_number,
-            read_back: matrix_rows(read_back),
-            position_error,
-            angle_error_deg,
-            ok,
-        };
+        let verified = verdict(written.frame_number, &new, read_back, tolerance);
         self.commit(Event::UploadVerified(verified.clone()))?;
         Ok(verified)
     }

@@ -24,7 +24,7 @@ pub struct Setup {
     /// When a touch may be captured.
     pub stillness: Stillness,
     /// The user frame number results are uploaded to.
-    pub frame_number: u16,
+    pub frame_number: u32,
     /// The methods the cell offers, by name, each with its nominal part.
     pub methods: BTreeMap<String, MethodSetup>,
 }

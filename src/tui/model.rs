@@ -40,14 +40,14 @@ pub enum UploadStage {
     /// Reading what the controller holds now, to show it beside the new frame.
     Reading {
         /// The user frame number.
-        frame_number: u16,
+        frame_number: u32,
         /// The frame to write.
         new: Isometry3<f64>,
     },
     /// Waiting for the operator to confirm with `y`.
     Confirm {
         /// The user frame number.
-        frame_number: u16,
+        frame_number: u32,
         /// What the controller holds now (None if it could not tell).
         old: Option<Isometry3<f64>>,
         /// The frame to write.
@@ -56,7 +56,7 @@ pub enum UploadStage {
     /// Written and being read back.
     Writing {
         /// The user frame number.
-        frame_number: u16,
+        frame_number: u32,
         /// What the controller held before.
         old: Option<Isometry3<f64>>,
         /// The frame being written.

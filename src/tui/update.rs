@@ -9,6 +9,7 @@ use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 use nalgebra::{Isometry3, Vector3};
 
 use super::model::{Level, Model, Screen, UploadStage};
+use crate::drivers::FrameTolerance;
 use crate::session::journal::{default_path, utc_stamp};
 use crate::session::{Aim, Captured, Sample, Session, SessionError, Target};
 
@@ -25,8 +26,8 @@ pub enum Msg {
     OldFrame(Result<Option<Isometry3<f64>>, String>),
     /// The frame was written (or not).
     Written(Result<(), String>),
-    /// The frame read back after writing (or why not).
-    ReadBack(Result<Isometry3<f64>, String>),
+    /// The frame read back after writing, with the link's tolerance (or why not).
+    ReadBack(Result<(Isometry3<f64>, FrameTolerance), String>),
     /// A signal asked the program to end.
     Terminate,
 }
@@ -54,11 +55,11 @@ pub enum Effect {
     /// Move the simulated robot to a feature.
     GoTo(Feature),
     /// Read the user frame with this number.
-    ReadFrame(u16),
+    ReadFrame(u32),
     /// Write the user frame, then read it back.
     WriteFrame {
         /// The user frame number.
-        frame_number: u16,
+        frame_number: u32,
         /// The frame.
         frame: Isometry3<f64>,
     },
@@ -551,7 +552,7 @@ fn on_written(model: &mut Model, answer: Result<(), String>) {
     }
 }
 
-fn on_read_back(model: &mut Model, answer: Result<Isometry3<f64>, String>) {
+fn on_read_back(model: &mut Model, answer: Result<(Isometry3<f64>, FrameTolerance), String>) {
     if !matches!(model.upload, UploadStage::Writing { .. }) {
         return;
     }
@@ -560,7 +561,7 @@ fn on_read_back(model: &mut Model, answer: Result<Isometry3<f64>, String>) {
     };
     let outcome = answer
         .map_err(SessionError::Link)
-        .and_then(|read_back| session.record_read_back(&read_back));
+        .and_then(|(read_back, tolerance)| session.record_read_back(&read_back, &tolerance));
     match outcome {
         Ok(verified) => {
             let text = if verified.ok {
