@@ -5,6 +5,7 @@
 //! the same events ([`SessionState::apply`]), so a resumed or replayed session is the live one,
 //! bit for bit. Time comes in with the joint snapshots ([`Sample`]); the session has no clock.
 
+pub mod arm;
 mod calib_bridge;
 pub mod error;
 pub mod event;
@@ -18,6 +19,7 @@ pub mod state;
 pub mod still;
 pub mod upload;
 
+pub use arm::Arm;
 pub use error::SessionError;
 pub use event::Event;
 pub use journal::{Journal, JournalError};

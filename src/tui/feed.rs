@@ -1,0 +1,162 @@
+//! The live feed: a thread that owns the controller link, reads joint snapshots at a steady
+//! rate and carries out the effects that need the controller (frame read, write, read-back) or
+//! the simulated robot (jog, go to a feature). Its answers come back as [`Msg`]s, so the UI
+//! never waits for the controller.
+
+use std::sync::mpsc::{self, Receiver, RecvTimeoutError, Sender};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+use nalgebra::Vector3;
+
+use super::update::{Effect, Feature, Msg};
+use crate::drivers::{ControllerLink, UserFrame};
+use crate::session::Arm;
+
+/// The operator's hand on a simulated robot: what `g` and the arrow keys do.
+pub trait Pendant: Send {
+    /// Moves the tool by `by` (base, mm), keeping its orientation.
+    fn jog(&mut self, by: Vector3<f64>) -> Result<(), String>;
+    /// Moves the tool onto a feature of the (real, hidden) part.
+    fn go_to(&mut self, feature: &Feature) -> Result<(), String>;
+}
+
+/// The running feed.
+#[derive(Debug)]
+pub struct Feed {
+    effects: Option<Sender<Effect>>,
+    thread: Option<JoinHandle<()>>,
+}
+
+impl Feed {
+    /// Starts the feed thread: snapshots every `period`, answers on `out`.
+    pub fn spawn(
+        link: Box<dyn ControllerLink>,
+        arm: Arm,
+        pendant: Option<Box<dyn Pendant>>,
+        period: Duration,
+        out: Sender<Msg>,
+    ) -> std::io::Result<Self> {
+        let (effects, inbox) = mpsc::channel();
+        let thread = std::thread::Builder::new()
+            .name("teach-station feed".into())
+            .spawn(move || run(link, arm, pendant, period, &inbox, &out))?;
+        Ok(Self {
+            effects: Some(effects),
+            thread: Some(thread),
+        })
+    }
+
+    /// Hands an effect to the feed thread.
+    pub fn send(&self, effect: Effect) {
+        if let Some(tx) = &self.effects {
+            let _ = tx.send(effect);
+        }
+    }
+
+    /// Stops the thread and waits for it (at most one controller timeout).
+    pub fn stop(&mut self) {
+        self.effects = None;
+        if let Some(thread) = self.thread.take() {
+            let _ = thread.join();
+        }
+    }
+}
+
+impl Drop for Feed {
+    fn drop(&mut self) {
+        self.stop();
+    }
+}
+
+fn run(
+    mut link: Box<dyn ControllerLink>,
+    arm: Arm,
+    mut pendant: Option<Box<dyn Pendant>>,
+    period: Duration,
+    inbox: &Receiver<Effect>,
+    out: &Sender<Msg>,
+) {
+    let mut next = Instant::now();
+    loop {
+        if Instant::now() >= next {
+            next = Instant::now() + period;
+            let msg = match link.read_snapshot() {
+                Ok(snapshot) => match arm.sample(&snapshot) {
+                    Ok(sample) => Msg::Sample(sample),
+                    Err(err) => Msg::LinkFault(err.to_string()),
+                },
+                Err(err) => Msg::LinkFault(err.to_string()),
+            };
+            if send(out, msg).is_err() {
+                return;
+            }
+        }
+        match inbox.recv_timeout(next.saturating_duration_since(Instant::now())) {
+            Ok(effect) => {
+                if carry_out(link.as_mut(), pendant.as_deref_mut(), effect, out).is_err() {
+                    return;
+                }
+            }
+            Err(RecvTimeoutError::Timeout) => {}
+            Err(RecvTimeoutError::Disconnected) => return,
+        }
+    }
+}
+
+/// The UI side of the channel has gone: the feed ends.
+#[derive(Debug)]
+struct UiGone;
+
+fn send(out: &Sender<Msg>, msg: Msg) -> Result<(), UiGone> {
+    out.send(msg).map_err(|_| UiGone)
+}
+
+/// Carries out one effect; answers go out as soon as each is known (the write before the
+/// read-back). Fails only when the UI has gone.
+fn carry_out(
+    link: &mut dyn ControllerLink,
+    pendant: Option<&mut (dyn Pendant + '_)>,
+    effect: Effect,
+    out: &Sender<Msg>,
+) -> Result<(), UiGone> {
+    let moved = |result: Result<(), String>| match result {
+        Ok(()) => Ok(()),
+        Err(text) => send(out, Msg::LinkFault(format!("simulated robot: {text}"))),
+    };
+    match (effect, pendant) {
+        (Effect::Jog(by), Some(p)) => moved(p.jog(by)),
+        (Effect::GoTo(feature), Some(p)) => moved(p.go_to(&feature)),
+        (Effect::Jog(_) | Effect::GoTo(_), None) => Ok(()),
+        (Effect::ReadFrame(number), _) => send(
+            out,
+            Msg::OldFrame(
+                link.read_user_frame(number)
+                    .map(|f| Some(f.pose))
+                    .map_err(|e| e.to_string()),
+            ),
+        ),
+        (
+            Effect::WriteFrame {
+                frame_number,
+                frame,
+            },
+            _,
+        ) => {
+            let frame = UserFrame::new(frame);
+            if let Err(err) = link.write_user_frame(frame_number, &frame) {
+                return send(out, Msg::Written(Err(err.to_string())));
+            }
+            send(out, Msg::Written(Ok(())))?;
+            let tolerance = link.frame_tolerance(&frame);
+            send(
+                out,
+                Msg::ReadBack(
+                    link.read_user_frame(frame_number)
+                        .map(|f| (f.pose, tolerance))
+                        .map_err(|e| e.to_string()),
+                ),
+            )
+        }
+    }
+}
