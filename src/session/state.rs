@@ -3,7 +3,7 @@
 //! [`SessionState::apply`] is the only way the state changes; the live session applies each
 //! event right after the journal has it on disk, `--resume` and `replay` apply the journal's.
 
-use nalgebra::{Isometry3, Point3};
+use nalgebra::{Isometry3, Point3, Vector3};
 
 use super::calib_bridge;
 use super::error::SessionError;
@@ -16,6 +16,17 @@ use crate::pose::isometry_from_rows;
 
 /// The roles whose touches are flange poses rather than tool-tip points.
 const FLANGE_POSE_ROLE: &str = "flange_poses";
+
+/// The key of the measured roles that holds each role's approach direction (design.md's
+/// points file, as the calibration core reads it).
+const APPROACH_KEY: &str = "approach";
+
+/// The mean approach direction of some touches (unit), if they have one.
+fn mean_direction<'a>(touches: impl Iterator<Item = &'a Touch>) -> Option<[f64; 3]> {
+    let sum: Vector3<f64> = touches.map(|t| Vector3::from(t.approach)).sum();
+    let norm = sum.norm();
+    (norm > 1e-9).then(|| (sum / norm).into())
+}
 
 /// One upload: what was written, and the read-back once it came.
 #[derive(Debug, Clone, PartialEq)]
@@ -304,14 +315,21 @@ impl SessionState {
     /// The points file (design.md's document) for the touches as they stand.
     pub fn points_file(&self) -> serde_json::Value {
         let mut measured = serde_json::Map::new();
+        let mut approach = serde_json::Map::new();
         for (r, role) in self.plan.roles.iter().enumerate() {
             let touches = self.touches[r].iter().flatten();
             let list: Vec<serde_json::Value> = if role.name == FLANGE_POSE_ROLE {
                 touches.map(|t| serde_json::json!(t.flange)).collect()
             } else {
+                if let Some(direction) = mean_direction(self.touches[r].iter().flatten()) {
+                    approach.insert(role.name.clone(), serde_json::json!(direction));
+                }
                 touches.map(|t| serde_json::json!(t.tcp)).collect()
             };
             measured.insert(role.name.clone(), serde_json::Value::Array(list));
+        }
+        if !approach.is_empty() {
+            measured.insert(APPROACH_KEY.into(), serde_json::Value::Object(approach));
         }
         let mut doc = serde_json::Map::new();
         doc.insert("method".into(), self.start.method.clone().into());

@@ -27,11 +27,12 @@ pub fn render(model: &Model, frame: &mut Frame, area: Rect) {
         .map(|(name, q)| Line::from(format!("{name:<12} {q:10.4}")))
         .collect();
     lines.push(Line::from(format!(
-        "TCP {}  W {:8.3} P {:8.3} R {:8.3}",
-        xyz(&[tcp[0], tcp[1], tcp[2]]),
-        tcp[3],
-        tcp[4],
-        tcp[5]
+        "TCP {}",
+        xyz(&[tcp[0], tcp[1], tcp[2]])
+    )));
+    lines.push(Line::from(format!(
+        "    W {:9.3}  P {:9.3}  R {:9.3}",
+        tcp[3], tcp[4], tcp[5]
     )));
     frame.render_widget(
         Paragraph::new(lines).block(panel(format!(
