@@ -1,12 +1,46 @@
-//! `teach-station replay` (not built yet).
+//! `teach-station replay JOURNAL`: recompute a journaled session and print its result.
 
+use std::path::PathBuf;
 use std::process::ExitCode;
+
+use anyhow::Context;
+use teach_station::session::replay::replay;
+use teach_station::session::report::report;
 
 /// Arguments of `teach-station replay`.
 #[derive(Debug, Default, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// The session journal (JSON Lines) to recompute.
+    pub journal: PathBuf,
+    /// Print the recomputed result as JSON (design.md's result document) instead of a report.
+    #[arg(long)]
+    pub json: bool,
+}
 
 /// Runs `teach-station replay`.
-pub fn run(_args: Args) -> anyhow::Result<ExitCode> {
-    anyhow::bail!("`replay` is not built yet")
+pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    let replayed = replay(&args.journal)
+        .with_context(|| format!("cannot replay {}", args.journal.display()))?;
+    if args.json {
+        let value = replayed
+            .result
+            .as_ref()
+            .map_or(serde_json::Value::Null, |r| r.solution.clone());
+        println!("{}", serde_json::to_string_pretty(&value)?);
+    } else {
+        print!("{}", report(&replayed.state, replayed.result.as_ref()));
+        println!(
+            "replay    {} journaled result(s) recomputed, all equal{}",
+            replayed.results_checked,
+            if replayed.torn_tail > 0 {
+                format!(
+                    "; a torn last line of {} bytes (a write cut short) left out",
+                    replayed.torn_tail
+                )
+            } else {
+                String::new()
+            }
+        );
+    }
+    Ok(ExitCode::SUCCESS)
 }

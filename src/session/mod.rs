@@ -12,6 +12,8 @@ pub mod event;
 pub mod journal;
 pub mod live;
 pub mod plan;
+pub mod replay;
+pub mod report;
 pub mod result_view;
 pub mod sample;
 pub mod setup;

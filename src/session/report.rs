@@ -1,0 +1,139 @@
+//! A session as readable text: what `replay` and `demo` print.
+
+use std::fmt::Write;
+
+use super::event::SolveResult;
+use super::result_view::ResultView;
+use super::state::SessionState;
+use crate::pose::{VendorPoses, isometry_from_rows};
+
+/// The report of a session's state with `result` (the one recomputed, or the journaled one).
+pub fn report(state: &SessionState, result: Option<&SolveResult>) -> String {
+    let mut out = String::new();
+    let start = state.start();
+    let _ = writeln!(
+        out,
+        "session   {} on cell {} ({}, sha256 {})",
+        start.method,
+        start.cell.name,
+        start.cell.path,
+        start.cell.hash.get(..12).unwrap_or(&start.cell.hash)
+    );
+    let counts: Vec<String> = state
+        .plan()
+        .roles
+        .iter()
+        .enumerate()
+        .map(|(r, role)| format!("{} {}/{}", role.name, state.count(r), role.min))
+        .collect();
+    let _ = writeln!(
+        out,
+        "touches   {} ({} events)",
+        counts.join(", "),
+        state.event_count()
+    );
+    match result.map(|r| (r, ResultView::of(&r.solution))) {
+        None => {
+            let _ = writeln!(out, "result    none yet: a role lacks its minimum");
+        }
+        Some((_, Err(err))) => {
+            let _ = writeln!(out, "result    unreadable: {err}");
+        }
+        Some((r, Ok(view))) => write_result(&mut out, r, &view),
+    }
+    for v in state.verifies() {
+        let _ = writeln!(
+            out,
+            "verify    {}: {:.4} mm from where the result puts it",
+            v.name, v.error
+        );
+    }
+    for upload in state.uploads() {
+        write_upload(&mut out, upload);
+    }
+    out
+}
+
+fn write_result(out: &mut String, result: &SolveResult, view: &ResultView) {
+    let _ = writeln!(out, "result    from {} touches", result.touches);
+    for (title, pose) in [
+        (
+            "measured frame (the user frame to upload)",
+            view.measured_frame().ok(),
+        ),
+        ("base correction", view.base_correction().ok()),
+        ("tool flange_T_tcp", view.tool().ok()),
+    ] {
+        if let Some(pose) = pose {
+            let _ = writeln!(out, "{title}:");
+            for line in VendorPoses::of(&pose).lines(4) {
+                let _ = writeln!(out, "  {line}");
+            }
+        }
+    }
+    if let Some(p) = view.fixed_point {
+        let _ = writeln!(out, "fixed point  {:.4}, {:.4}, {:.4}", p[0], p[1], p[2]);
+    }
+    let r = &view.residuals;
+    let sigma = r
+        .sigma_d
+        .map_or(String::new(), |s| format!(", sigma_D {s:.4}"));
+    let _ = writeln!(
+        out,
+        "residuals rms {:.4}, max {:.4}{sigma} mm",
+        r.rms, r.max
+    );
+    for p in &r.per_point {
+        let _ = writeln!(
+            out,
+            "  {:<14} {:.4} mm",
+            format!("{} #{}", p.role, p.index + 1),
+            p.error
+        );
+    }
+    for w in &view.warnings {
+        let at = w
+            .role
+            .as_ref()
+            .map(|role| {
+                format!(
+                    "{role}{}: ",
+                    w.index.map_or(String::new(), |i| format!(" #{}", i + 1))
+                )
+            })
+            .unwrap_or_default();
+        let _ = writeln!(out, "warning   {at}{}", w.message);
+    }
+}
+
+fn write_upload(out: &mut String, upload: &super::state::Upload) {
+    let w = &upload.written;
+    let fanuc = |rows: &[[f64; 4]; 4]| {
+        isometry_from_rows(rows, "frame")
+            .map(|p| VendorPoses::of(&p).lines(4)[0].clone())
+            .unwrap_or_else(|e| e.to_string())
+    };
+    let _ = writeln!(out, "upload    user frame {}", w.frame_number);
+    let _ = writeln!(
+        out,
+        "  was     {}",
+        w.old.as_ref().map_or("(not read)".to_string(), fanuc)
+    );
+    let _ = writeln!(out, "  now     {}", fanuc(&w.new));
+    match &upload.verified {
+        Some(v) => {
+            let _ = writeln!(
+                out,
+                "  read back {}: {:.6} mm, {:.6} deg (the link allows {:.6} mm, {:.6} deg)",
+                if v.ok { "OK" } else { "DIFFERENT" },
+                v.position_error,
+                v.angle_error_deg,
+                v.position_tolerance,
+                v.angle_tolerance_deg
+            );
+        }
+        None => {
+            let _ = writeln!(out, "  not read back");
+        }
+    }
+}
