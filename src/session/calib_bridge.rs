@@ -10,6 +10,7 @@ fn role(name: &str, min: usize, max: Option<usize>, hint: &str) -> RolePlan {
     RolePlan {
         name: name.to_string(),
         min,
+        planned: min,
         max,
         hint: hint.to_string(),
         targets: Vec::new(),

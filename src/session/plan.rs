@@ -9,6 +9,10 @@ pub struct RolePlan {
     pub name: String,
     /// The fewest touches the method needs.
     pub min: usize,
+    /// How many touches the plan asks for: the minimum, or one per nominal feature of the role
+    /// when the part has more (the ones beyond the minimum are asked for after every role has
+    /// its minimum, so that the result comes early and improves with each).
+    pub planned: usize,
     /// The most touches the role takes (None: any number).
     pub max: Option<usize>,
     /// What to touch, in the operator's words.
@@ -45,6 +49,10 @@ impl Plan {
             .map(|mut role| {
                 if role.targets.is_empty() {
                     role.targets = targets.get(&role.name).cloned().unwrap_or_default();
+                }
+                role.planned = role.min.max(role.targets.len());
+                if let Some(max) = role.max {
+                    role.planned = role.planned.min(max);
                 }
                 role
             })

@@ -17,6 +17,9 @@ use crate::pose::isometry_from_rows;
 /// The roles whose touches are flange poses rather than tool-tip points.
 const FLANGE_POSE_ROLE: &str = "flange_poses";
 
+/// The method whose touches pair with nominal points by index.
+const PAIRED_METHOD: &str = "best-fit";
+
 /// The key of the measured roles that holds each role's approach direction (design.md's
 /// points file, as the calibration core reads it).
 const APPROACH_KEY: &str = "approach";
@@ -63,10 +66,17 @@ fn finite(touch: &Touch) -> bool {
 impl SessionState {
     /// The state right after the `start` event.
     pub fn new(start: Start) -> Result<Self, SessionError> {
-        let plan = Plan::new(
+        let mut plan = Plan::new(
             calib_bridge::roles(&start.method)?,
             &start.feature_targets(),
         );
+        if start.method == PAIRED_METHOD {
+            // Each touch pairs with the nominal point of its index: no more touches than those.
+            for role in plan.roles.iter_mut().filter(|r| !r.targets.is_empty()) {
+                role.max = Some(role.targets.len());
+                role.planned = role.targets.len();
+            }
+        }
         let touches = vec![Vec::new(); plan.roles.len()];
         Ok(Self {
             start,
@@ -253,14 +263,24 @@ impl SessionState {
             .all(|(r, role)| self.count(r) >= role.min)
     }
 
-    /// The first touch of the plan that is still missing (role, index).
+    /// The first touch of the plan that is still missing (role, index): first every role's
+    /// minimum, then the rest of the plan and any touch thrown away.
     pub fn next_missing(&self) -> Option<(usize, usize)> {
-        self.plan.roles.iter().enumerate().find_map(|(r, role)| {
-            let slots = &self.touches[r];
-            (0..slots.len().max(role.min))
-                .find(|&i| slots.get(i).is_none_or(Option::is_none))
-                .map(|i| (r, i))
-        })
+        let missing = |wanted: &dyn Fn(usize) -> usize| {
+            self.plan.roles.iter().enumerate().find_map(|(r, _)| {
+                let slots = &self.touches[r];
+                (0..wanted(r))
+                    .find(|&i| slots.get(i).is_none_or(Option::is_none))
+                    .map(|i| (r, i))
+            })
+        };
+        missing(&|r| self.plan.roles[r].min)
+            .or_else(|| missing(&|r| self.plan.roles[r].planned.max(self.touches[r].len())))
+    }
+
+    /// How many rows role `r` has in the touch list: the plan, or the touches taken if more.
+    pub fn slots(&self, r: usize) -> usize {
+        self.plan.roles[r].planned.max(self.touches[r].len())
     }
 
     /// What the next touch is for, given what the operator aimed at.
@@ -337,7 +357,7 @@ impl SessionState {
         for (key, value) in &self.start.nominal {
             doc.insert(key.clone(), value.clone());
         }
-        if self.start.method == "best-fit" {
+        if self.start.method == PAIRED_METHOD {
             self.pair_nominal_with_touches(&mut doc);
         }
         doc.insert("measured".into(), serde_json::Value::Object(measured));

@@ -157,14 +157,8 @@ impl Model {
             return Vec::new();
         };
         let state = session.state();
-        state
-            .plan()
-            .roles
-            .iter()
-            .enumerate()
-            .flat_map(|(r, role)| {
-                (0..state.touches()[r].len().max(role.min)).map(move |slot| (r, slot))
-            })
+        (0..state.plan().roles.len())
+            .flat_map(|r| (0..state.slots(r)).map(move |slot| (r, slot)))
             .collect()
     }
 
