@@ -7,6 +7,7 @@
 
 pub mod arm;
 mod calib_bridge;
+pub mod cell_setup;
 pub mod error;
 pub mod event;
 pub mod journal;

@@ -5,6 +5,16 @@ use std::collections::BTreeMap;
 use super::error::SessionError;
 use super::event::{CellRef, JOURNAL_VERSION, KnownPoint, Start, Stillness};
 
+/// Every method, in design.md's order.
+pub const METHODS: [&str; 6] = [
+    "three-point",
+    "four-point",
+    "orthogonal-planes",
+    "circle-datum",
+    "best-fit",
+    "tcp",
+];
+
 /// The nominal part as one method sees it.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct MethodSetup {
@@ -32,16 +42,8 @@ pub struct Setup {
 impl Setup {
     /// The method names the cell offers, in the order of design.md's table.
     pub fn method_names(&self) -> Vec<&str> {
-        const ORDER: [&str; 6] = [
-            "three-point",
-            "four-point",
-            "orthogonal-planes",
-            "circle-datum",
-            "best-fit",
-            "tcp",
-        ];
         let mut names: Vec<&str> = self.methods.keys().map(String::as_str).collect();
-        names.sort_by_key(|n| ORDER.iter().position(|o| o == n).unwrap_or(ORDER.len()));
+        names.sort_by_key(|n| METHODS.iter().position(|o| o == n).unwrap_or(METHODS.len()));
         names
     }
 

@@ -1,0 +1,93 @@
+//! The session setup a cell file gives: every method, with the part's nominal features.
+//!
+//! The cell's `[part]` maps role names to nominal points (base, mm). A method whose roles are
+//! all there calibrates against them; one that lacks any teaches a user frame directly (no
+//! nominal: identity). The verify touch may go to any feature of the part that the method does
+//! not use (the origin first); for `tcp`, to the fixed point once more.
+
+use std::collections::BTreeMap;
+
+use super::calib_bridge;
+use super::event::{CellRef, KnownPoint, Stillness};
+use super::setup::{METHODS, MethodSetup, Setup};
+use crate::cell::Cell;
+
+/// The role of `tcp`: its feature is the fixed point, not a point of the part.
+const FIXED_POINT_ROLE: &str = "flange_poses";
+
+/// The part feature a verify touch goes to first, where the method does not use it.
+const PREFERRED_VERIFY: &str = "origin";
+
+fn known_points(part: &BTreeMap<String, Vec<[f64; 3]>>, used: &[String]) -> Vec<KnownPoint> {
+    let mut names: Vec<&String> = part
+        .keys()
+        .filter(|role| !used.contains(role) && role.as_str() != FIXED_POINT_ROLE)
+        .collect();
+    names.sort_by_key(|role| role.as_str() != PREFERRED_VERIFY);
+    names
+        .into_iter()
+        .filter_map(|role| {
+            part[role].first().map(|p| KnownPoint {
+                name: format!("{role} #1"),
+                nominal: *p,
+                hint: format!("the part's {role} feature, as a check"),
+            })
+        })
+        .collect()
+}
+
+fn method_setup(method: &str, part: &BTreeMap<String, Vec<[f64; 3]>>) -> Option<MethodSetup> {
+    let roles: Vec<String> = calib_bridge::roles(method)
+        .ok()?
+        .into_iter()
+        .map(|r| r.name)
+        .collect();
+    if method == "tcp" {
+        let fixed = part.get(FIXED_POINT_ROLE).and_then(|p| p.first()).copied();
+        return Some(MethodSetup {
+            nominal: serde_json::Map::new(),
+            targets: fixed
+                .map(|p| BTreeMap::from([(FIXED_POINT_ROLE.to_string(), vec![p])]))
+                .unwrap_or_default(),
+            verify_points: fixed
+                .map(|p| KnownPoint {
+                    name: "fixed point".into(),
+                    nominal: p,
+                    hint: "the fixed point once more, from yet another orientation".into(),
+                })
+                .into_iter()
+                .collect(),
+        });
+    }
+    let mut nominal = serde_json::Map::new();
+    if roles.iter().all(|r| part.contains_key(r)) {
+        let points: serde_json::Map<String, serde_json::Value> = roles
+            .iter()
+            .map(|r| (r.clone(), serde_json::json!(part[r])))
+            .collect();
+        nominal.insert("nominal".into(), serde_json::Value::Object(points));
+    }
+    Some(MethodSetup {
+        nominal,
+        targets: BTreeMap::new(),
+        verify_points: known_points(part, &roles),
+    })
+}
+
+/// The setup of a loaded cell; results go to user frame `frame_number`.
+pub fn setup_of(cell: &Cell, frame_number: u32, stillness: Stillness) -> Setup {
+    let part = &cell.file.part;
+    Setup {
+        cell: CellRef {
+            name: cell.file.name.clone(),
+            path: cell.path.display().to_string(),
+            hash: cell.hash.clone(),
+        },
+        stillness,
+        frame_number,
+        methods: METHODS
+            .iter()
+            .filter_map(|m| method_setup(m, part).map(|s| (m.to_string(), s)))
+            .collect(),
+    }
+}
