@@ -1,0 +1,483 @@
+//! The teach session without a terminal, for every method: plan, capture (only when still),
+//! redo, solve and update, verify, upload to a real Modbus peer on loopback, resume, replay.
+//!
+//! The part is the example cell's (`config/cells/plc-modbus-f32.toml`): its nominal features,
+//! moved by its hidden offset, are what the "operator" touches.
+
+#![allow(non_snake_case)]
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Isometry3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
+use rand::SeedableRng;
+use rand_distr::{Distribution, Normal};
+use teach_station::cell::Cell;
+use teach_station::drivers::modbus::bank::RegisterBank;
+use teach_station::drivers::modbus::serve::{PeerHandle, serve_tcp};
+use teach_station::drivers::{ControllerLink, Overrides, connect};
+use teach_station::pose::{from_fanuc, isometry_from_rows};
+use teach_station::session::cell_setup::setup_of;
+use teach_station::session::event::{Event, Stillness};
+use teach_station::session::replay::replay;
+use teach_station::session::{
+    Aim, Captured, Sample, Session, SessionError, SessionState, Setup, Target,
+};
+
+const STILL: Stillness = Stillness {
+    tolerance_deg: 0.01,
+    hold_s: 0.5,
+};
+
+fn cell() -> Cell {
+    Cell::load(Path::new(env!("CARGO_MANIFEST_DIR")).join("config/cells/plc-modbus-f32.toml"))
+        .unwrap()
+}
+
+/// The hidden offset of the example cell: real = delta * nominal.
+fn delta(cell: &Cell) -> Isometry3<f64> {
+    from_fanuc(cell.file.simulation.as_ref().unwrap().part_offset_xyzwpr)
+}
+
+/// The operator: touches the real part where the plan asks, holding still, with some noise.
+struct Operator {
+    delta: Isometry3<f64>,
+    tool: Isometry3<f64>,
+    noise: Normal<f64>,
+    rng: rand::rngs::StdRng,
+    seq: u64,
+    at: f64,
+}
+
+impl Operator {
+    fn new(cell: &Cell, noise_mm: f64) -> Self {
+        Self {
+            delta: delta(cell),
+            tool: cell.flange_T_tcp,
+            noise: Normal::new(0.0, noise_mm.max(1e-300)).unwrap(),
+            rng: rand::rngs::StdRng::seed_from_u64(7),
+            seq: 0,
+            at: 1_700_000_000.0,
+        }
+    }
+
+    /// The tool pointing into the face a role lies on (its +Z is the approach).
+    fn orientation(&self, role: &str, index: usize) -> UnitQuaternion<f64> {
+        let nominal = match role {
+            "plane_2" => {
+                Rotation3::from_axis_angle(&Vector3::x_axis(), -std::f64::consts::FRAC_PI_2)
+            }
+            "plane_3" => {
+                Rotation3::from_axis_angle(&Vector3::y_axis(), std::f64::consts::FRAC_PI_2)
+            }
+            "flange_poses" | "fixed point" => {
+                // Different orientations around the fixed point.
+                let tilt = 0.35 * (1.0 + index as f64 * 0.2);
+                let about = Vector3::new((index as f64).cos(), (index as f64).sin(), 0.0);
+                Rotation3::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI)
+                    * Rotation3::new(about * tilt)
+            }
+            _ => Rotation3::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI),
+        };
+        UnitQuaternion::from_rotation_matrix(&nominal)
+    }
+
+    /// Samples of the arm standing still with the tool tip at `nominal` (moved to the real
+    /// part unless it is the fixed point of `tcp`).
+    fn hold_at(
+        &mut self,
+        session: &mut Session,
+        role: &str,
+        index: usize,
+        nominal: [f64; 3],
+        on_part: bool,
+    ) {
+        let mut p = Point3::from(nominal);
+        let mut rotation = self.orientation(role, index);
+        if on_part {
+            p = self.delta * p;
+            rotation = self.delta.rotation * rotation;
+        }
+        let noise = Vector3::from_fn(|_, _| self.noise.sample(&mut self.rng));
+        let tcp = Isometry3::from_parts(Translation3::from(p.coords + noise), rotation);
+        let joints: Vec<f64> = (0..6).map(|j| (self.seq as f64) * 0.7 + j as f64).collect();
+        for _ in 0..3 {
+            self.seq += 1;
+            session.observe(Sample {
+                seq: self.seq,
+                at: self.at,
+                joints: joints.clone(),
+                base_T_flange: tcp * self.tool.inverse(),
+                base_T_tcp: tcp,
+            });
+            self.at += STILL.hold_s / 2.0 + 0.01;
+        }
+    }
+
+    /// Touches whatever the session asks for now.
+    fn touch(&mut self, session: &mut Session) -> Captured {
+        let (role, index, nominal, on_part) = match session.target() {
+            Target::Touch { role, index } => {
+                let plan = &session.state().plan().roles[role];
+                let on_part = plan.name != "flange_poses";
+                (
+                    plan.name.clone(),
+                    index,
+                    plan.target(index).expect("a target"),
+                    on_part,
+                )
+            }
+            Target::Verify(i) => {
+                let known = &session.state().start().verify_points[i];
+                let on_part = session.state().start().method != "tcp";
+                ("fixed point".to_string(), 99, known.nominal, on_part)
+            }
+            Target::Nothing => panic!("nothing to touch"),
+        };
+        self.hold_at(session, &role, index, nominal, on_part);
+        session.capture().unwrap()
+    }
+}
+
+fn setup(cell: &Cell) -> Setup {
+    setup_of(cell, 1, STILL)
+}
+
+fn new_session(dir: &Path, cell: &Cell, method: &str) -> (Session, PathBuf) {
+    let path = dir.join(format!("{method}.jsonl"));
+    let start = setup(cell).start(method, "20250101T000000Z").unwrap();
+    (Session::create(&path, start).unwrap(), path)
+}
+
+fn result_pose(state: &SessionState, what: &str) -> Isometry3<f64> {
+    let view = state.view().expect("a result");
+    match what {
+        "tool" => view.tool().unwrap(),
+        _ => view.base_correction().unwrap(),
+    }
+}
+
+fn assert_close(a: &Isometry3<f64>, b: &Isometry3<f64>, mm: f64, rad: f64, what: &str) {
+    let dp = (a.translation.vector - b.translation.vector).norm();
+    let dr = a.rotation.angle_to(&b.rotation);
+    assert!(
+        dp <= mm && dr <= rad,
+        "{what}: {dp} mm, {dr} rad apart\n{a}\n{b}"
+    );
+}
+
+/// A Modbus peer with the cell's map on loopback, and the cell's own link to it.
+fn peer(cell: &Cell) -> (RegisterBank, PeerHandle, Box<dyn ControllerLink>) {
+    let bank = RegisterBank::default();
+    let map = cell.file.driver.register_map().unwrap();
+    bank.set_joints(&map.joints, &[0.0; 6]).unwrap();
+    let peer = serve_tcp(bank.clone(), 1, "127.0.0.1:0".parse().unwrap()).unwrap();
+    let overrides = Overrides {
+        address: Some(peer.address.unwrap().to_string()),
+        port: None,
+    };
+    let link = connect(cell, &overrides).unwrap();
+    (bank, peer, link)
+}
+
+/// The whole workflow of one method.
+fn workflow(method: &str) {
+    let cell = cell();
+    let dir = tempfile::tempdir().unwrap();
+    let (mut session, path) = new_session(dir.path(), &cell, method);
+    let mut op = Operator::new(&cell, 0.0);
+
+    // The plan: every role of the method, with a hint and at least the minimum.
+    let plan = session.state().plan().clone();
+    assert!(!plan.roles.is_empty());
+    for role in &plan.roles {
+        assert!(!role.hint.is_empty(), "{method}: {} has no hint", role.name);
+        assert!(role.planned >= role.min);
+        assert!(
+            !role.targets.is_empty(),
+            "{method}: no feature for {}",
+            role.name
+        );
+    }
+
+    // No capture while the arm moves, nor before any position.
+    assert!(matches!(session.capture(), Err(SessionError::NoSample)));
+    session.observe(Sample {
+        seq: 1,
+        at: 0.0,
+        joints: vec![0.0; 6],
+        base_T_flange: Isometry3::identity(),
+        base_T_tcp: Isometry3::identity(),
+    });
+    assert!(matches!(
+        session.capture(),
+        Err(SessionError::NotStill { .. })
+    ));
+
+    // Minimum touches: no result until the last of them.
+    let minimum: usize = plan.roles.iter().map(|r| r.min).sum();
+    for n in 0..minimum {
+        assert!(
+            session.state().result().is_none(),
+            "{method}: result after {n} touches"
+        );
+        assert!(matches!(op.touch(&mut session), Captured::Touch { .. }));
+    }
+    let state = session.state();
+    assert!(
+        state.result().is_some(),
+        "{method}: no result at the minimum: {:?}",
+        session.solve_error()
+    );
+    let what = if method == "tcp" { "tool" } else { "delta" };
+    let truth = if method == "tcp" {
+        cell.flange_T_tcp
+    } else {
+        delta(&cell)
+    };
+    assert_close(&result_pose(state, what), &truth, 1e-6, 1e-9, method);
+
+    // The rest of the plan, then one extra touch of the first role: the result updates.
+    while let Target::Touch { .. } = session.target() {
+        op.touch(&mut session);
+    }
+    let before = session.state().result().unwrap().touches;
+    let first = &plan.roles[0];
+    if first.has_room(session.state().touches()[0].len()) {
+        session.aim(Aim::Extra(0));
+        assert_eq!(
+            session.target(),
+            Target::Touch {
+                role: 0,
+                index: session.state().touches()[0].len()
+            }
+        );
+        op.touch(&mut session);
+        assert_eq!(session.state().result().unwrap().touches, before + 1);
+    }
+
+    // Redo the first touch: it is asked for again, and the result is computed without it.
+    let total = session.state().total_touches();
+    session.redo(0, 0).unwrap();
+    assert_eq!(session.target(), Target::Touch { role: 0, index: 0 });
+    assert_eq!(session.state().total_touches(), total - 1);
+    if let Some(r) = session.state().result() {
+        assert_eq!(r.touches, total - 1);
+    }
+    assert!(
+        matches!(op.touch(&mut session), Captured::Touch { role, index: 0 } if role == first.name)
+    );
+    assert_close(
+        &result_pose(session.state(), what),
+        &truth,
+        1e-6,
+        1e-9,
+        method,
+    );
+
+    // Verify on a known point: the error is the noise (none here).
+    session.aim(Aim::Verify(0));
+    match op.touch(&mut session) {
+        Captured::Verify { error, .. } => assert!(error < 1e-6, "{method}: verify off by {error}"),
+        other => panic!("{method}: {other:?}"),
+    }
+
+    // Upload: tcp finds a tool, not a user frame; every other method writes it, reads it back.
+    if method == "tcp" {
+        assert!(matches!(
+            session.upload_frame(),
+            Err(SessionError::Upload(_))
+        ));
+    } else {
+        let (_bank, _peer, mut link) = peer(&cell);
+        let verified = session.upload(link.as_mut()).unwrap();
+        assert!(verified.ok, "{method}: {verified:?}");
+        let written = session.state().view().unwrap().measured_frame().unwrap();
+        let back = link.read_user_frame(1).unwrap().pose;
+        assert_close(&back, &written, 1e-3, 1e-6, "read back");
+        let upload = session.state().uploads().last().unwrap();
+        assert!(upload.verified.is_some());
+    }
+
+    // Resume: the same state, bit for bit.
+    let live = session.state().clone();
+    drop(session);
+    let resumed = Session::resume(&path).unwrap();
+    assert_eq!(resumed.state().touches(), live.touches());
+    assert_eq!(resumed.state().result(), live.result());
+    assert_eq!(resumed.state().verifies(), live.verifies());
+    assert_eq!(resumed.state().uploads(), live.uploads());
+
+    // Replay: every journaled result recomputed equal, the final one too.
+    let replayed = replay(&path).unwrap();
+    let results = teach_station::session::journal::read(&path)
+        .unwrap()
+        .events
+        .iter()
+        .filter(|e| matches!(e, Event::Result(_)))
+        .count();
+    assert_eq!(replayed.results_checked, results);
+    assert_eq!(replayed.result.as_ref(), live.result());
+}
+
+#[test]
+fn three_point() {
+    workflow("three-point");
+}
+
+#[test]
+fn four_point() {
+    workflow("four-point");
+}
+
+#[test]
+fn orthogonal_planes() {
+    workflow("orthogonal-planes");
+}
+
+#[test]
+fn circle_datum() {
+    workflow("circle-datum");
+}
+
+#[test]
+fn best_fit() {
+    workflow("best-fit");
+}
+
+#[test]
+fn tcp() {
+    workflow("tcp");
+}
+
+#[test]
+fn noisy_touches_give_residuals_and_a_result_within_the_noise() {
+    let cell = cell();
+    let dir = tempfile::tempdir().unwrap();
+    let (mut session, _) = new_session(dir.path(), &cell, "circle-datum");
+    let mut op = Operator::new(&cell, 0.05);
+    while let Target::Touch { .. } = session.target() {
+        op.touch(&mut session);
+    }
+    let view = session.state().view().unwrap();
+    assert!(
+        view.residuals.rms > 0.0 && view.residuals.rms < 0.5,
+        "{:?}",
+        view.residuals
+    );
+    assert_eq!(
+        view.residuals.per_point.len(),
+        session.state().total_touches()
+    );
+    for (r, role) in session.state().plan().roles.iter().enumerate() {
+        for slot in 0..session.state().touches()[r].len() {
+            assert!(
+                session.state().residual(r, slot).is_some(),
+                "{} #{slot}",
+                role.name
+            );
+        }
+    }
+    assert_close(
+        &result_pose(session.state(), "delta"),
+        &delta(&cell),
+        0.5,
+        0.01,
+        "noisy",
+    );
+}
+
+#[test]
+fn a_role_full_and_nothing_to_touch_are_refused_clearly() {
+    let cell = cell();
+    let dir = tempfile::tempdir().unwrap();
+    let (mut session, _) = new_session(dir.path(), &cell, "circle-datum");
+    let mut op = Operator::new(&cell, 0.0);
+    while let Target::Touch { .. } = session.target() {
+        op.touch(&mut session);
+    }
+    // The feature takes one touch only.
+    let feature = session.state().plan().role_index("feature").unwrap();
+    session.aim(Aim::Extra(feature));
+    assert_ne!(
+        session.target(),
+        Target::Touch {
+            role: feature,
+            index: 1
+        }
+    );
+    // After the verify, nothing more is asked.
+    session.aim(Aim::Auto);
+    if let Target::Verify(_) = session.target() {
+        op.touch(&mut session);
+    }
+    assert_eq!(session.target(), Target::Nothing);
+    op.hold_at(&mut session, "circle", 0, [0.0, 0.0, 0.0], false);
+    let err = session.capture().unwrap_err();
+    assert!(matches!(err, SessionError::NothingToTouch), "{err}");
+    assert!(err.to_string().contains("one more touch"), "{err}");
+}
+
+#[test]
+fn a_new_session_never_overwrites_a_journal() {
+    let cell = cell();
+    let dir = tempfile::tempdir().unwrap();
+    let (_, path) = new_session(dir.path(), &cell, "three-point");
+    let start = setup(&cell).start("three-point", "x").unwrap();
+    let err = Session::create(&path, start).unwrap_err();
+    assert!(err.to_string().contains("--resume"), "{err}");
+}
+
+#[test]
+fn unknown_method_is_refused_with_the_ones_offered() {
+    let err = setup(&cell()).start("five-point", "x").unwrap_err();
+    let text = err.to_string();
+    assert!(
+        text.contains("five-point") && text.contains("circle-datum"),
+        "{text}"
+    );
+}
+
+#[test]
+fn replay_reports_a_tampered_result() {
+    let cell = cell();
+    let dir = tempfile::tempdir().unwrap();
+    let (mut session, path) = new_session(dir.path(), &cell, "three-point");
+    let mut op = Operator::new(&cell, 0.0);
+    while let Target::Touch { .. } = session.target() {
+        op.touch(&mut session);
+    }
+    drop(session);
+    let text = std::fs::read_to_string(&path).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    let n = lines
+        .iter()
+        .position(|l| l.contains("\"event\":\"result\""))
+        .unwrap();
+    let tampered = lines[n].replacen("\"rms\":", "\"rms\":1.5e-3,\"was\":", 1);
+    let mut out: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
+    out[n] = tampered;
+    std::fs::write(&path, out.join("\n") + "\n").unwrap();
+    let err = replay(&path).unwrap_err().to_string();
+    assert!(
+        err.contains(&format!("event {}", n + 1)) && err.contains("differs"),
+        "{err}"
+    );
+}
+
+#[test]
+fn points_keep_their_bits_through_the_journal() {
+    let cell = cell();
+    let dir = tempfile::tempdir().unwrap();
+    let (mut session, path) = new_session(dir.path(), &cell, "three-point");
+    let mut op = Operator::new(&cell, 0.037);
+    while let Target::Touch { .. } = session.target() {
+        op.touch(&mut session);
+    }
+    let live = session.state().touches().to_vec();
+    let back =
+        SessionState::from_events(&teach_station::session::journal::read(&path).unwrap().events)
+            .unwrap();
+    assert_eq!(back.touches(), &live[..]);
+    let flange = &live[0][0].as_ref().unwrap().flange;
+    assert!(isometry_from_rows(flange, "flange").is_ok());
+}
