@@ -5,7 +5,7 @@
 
 use nalgebra::{Isometry3, Point3, Vector3};
 
-use super::calib_bridge;
+use super::calib_bridge::{self, APPROACH_KEY, FLANGE_POSES_KEY};
 use super::error::SessionError;
 use super::event::{
     Capture, Event, Redo, SolveResult, Start, Touch, UploadVerified, UploadWritten, Verify,
@@ -14,15 +14,8 @@ use super::plan::{Aim, Plan, Target};
 use super::result_view::ResultView;
 use crate::pose::isometry_from_rows;
 
-/// The roles whose touches are flange poses rather than tool-tip points.
-const FLANGE_POSE_ROLE: &str = "flange_poses";
-
 /// The method whose touches pair with nominal points by index.
 const PAIRED_METHOD: &str = "best-fit";
-
-/// The key of the measured roles that holds each role's approach direction (design.md's
-/// points file, as the calibration core reads it).
-const APPROACH_KEY: &str = "approach";
 
 /// The mean approach direction of some touches (unit), if they have one.
 fn mean_direction<'a>(touches: impl Iterator<Item = &'a Touch>) -> Option<[f64; 3]> {
@@ -300,16 +293,10 @@ impl SessionState {
                 }
             }
             Aim::Verify(i) if verifiable(i) => Target::Verify(i),
-            Aim::Auto => (0..self.start.verify_points.len())
-                .find(|&i| verifiable(i) && !self.verified(i))
-                .map_or(Target::Nothing, Target::Verify),
+            // One verify touch is asked for after the first result; more on request.
+            Aim::Auto if self.verifies.is_empty() && verifiable(0) => Target::Verify(0),
             _ => Target::Nothing,
         }
-    }
-
-    fn verified(&self, known: usize) -> bool {
-        let name = &self.start.verify_points[known].name;
-        self.verifies.iter().any(|v| &v.name == name)
     }
 
     /// The position of touch `slot` of role `role` among the role's filled slots (the index the
@@ -338,7 +325,7 @@ impl SessionState {
         let mut approach = serde_json::Map::new();
         for (r, role) in self.plan.roles.iter().enumerate() {
             let touches = self.touches[r].iter().flatten();
-            let list: Vec<serde_json::Value> = if role.name == FLANGE_POSE_ROLE {
+            let list: Vec<serde_json::Value> = if role.name == FLANGE_POSES_KEY {
                 touches.map(|t| serde_json::json!(t.flange)).collect()
             } else {
                 if let Some(direction) = mean_direction(self.touches[r].iter().flatten()) {
