@@ -1,12 +1,70 @@
-//! `teach-station demo` (not built yet).
+//! `teach-station demo`: the whole pipeline headless on a recorded session, with a report.
 
+use std::path::PathBuf;
 use std::process::ExitCode;
+use std::time::SystemTime;
+
+use anyhow::Context;
+use teach_station::session::demo::{demo_cell, hidden_check, part_features, recording};
+use teach_station::session::headless::run_recording;
+use teach_station::session::journal::{default_path, utc_stamp};
+use teach_station::session::report::{emit, report};
 
 /// Arguments of `teach-station demo`.
-#[derive(Debug, Default, clap::Args)]
-pub struct Args {}
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The method of the recorded session (a file of `mocks/`).
+    #[arg(long, default_value = "circle-datum")]
+    pub method: String,
+    /// The recording to play (default: `mocks/<method>.jsonl`).
+    #[arg(long, value_name = "FILE")]
+    pub recording: Option<PathBuf>,
+    /// The journal to write (default: `sessions/<time>-demo-<method>.jsonl`).
+    #[arg(long, value_name = "PATH")]
+    pub journal: Option<PathBuf>,
+}
 
 /// Runs `teach-station demo`.
-pub fn run(_args: Args) -> anyhow::Result<ExitCode> {
-    anyhow::bail!("`demo` is not built yet")
+pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    let now = SystemTime::now();
+    let stamp = utc_stamp(
+        now.duration_since(SystemTime::UNIX_EPOCH)
+            .map_or(0, |d| d.as_secs()),
+    );
+    let recording = args.recording.unwrap_or_else(|| recording(&args.method));
+    let journal = args
+        .journal
+        .unwrap_or_else(|| default_path(now, &format!("demo-{}", args.method)));
+    let cell = demo_cell()?;
+    let outcome = run_recording(&cell, &args.method, &recording, &journal, &stamp)
+        .with_context(|| format!("demo of {} on {}", args.method, recording.display()))?;
+    let state = outcome.session.state();
+    let mut text = format!(
+        "recording {} ({} touches)\n{}",
+        recording.display(),
+        outcome.touches,
+        report(state, state.result())
+    );
+    if let Some(check) = state
+        .view()
+        .and_then(|view| hidden_check(view, &outcome.hidden, &part_features(&cell)))
+    {
+        text += &format!(
+            "demo      against the simulator's hidden part offset: every feature of the part \
+             within {:.4} mm, rotation within {:.5} deg (touch noise {} mm per axis)\n",
+            check.on_part_mm, check.angle_deg, cell.file.touch.noise_mm
+        );
+    }
+    text += &format!(
+        "journal   {}  (recompute: teach-station replay {})\n",
+        journal.display(),
+        journal.display()
+    );
+    emit(&text)?;
+    let ok = outcome.upload.as_ref().is_none_or(|u| u.ok);
+    Ok(if ok {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    })
 }

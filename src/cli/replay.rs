@@ -5,7 +5,7 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use teach_station::session::replay::replay;
-use teach_station::session::report::report;
+use teach_station::session::report::{emit, report};
 
 /// Arguments of `teach-station replay`.
 #[derive(Debug, Default, clap::Args)]
@@ -21,26 +21,27 @@ pub struct Args {
 pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let replayed = replay(&args.journal)
         .with_context(|| format!("cannot replay {}", args.journal.display()))?;
-    if args.json {
+    let text = if args.json {
         let value = replayed
             .result
             .as_ref()
             .map_or(serde_json::Value::Null, |r| r.solution.clone());
-        println!("{}", serde_json::to_string_pretty(&value)?);
+        serde_json::to_string_pretty(&value)? + "\n"
     } else {
-        print!("{}", report(&replayed.state, replayed.result.as_ref()));
-        println!(
-            "replay    {} journaled result(s) recomputed, all equal{}",
-            replayed.results_checked,
-            if replayed.torn_tail > 0 {
-                format!(
-                    "; a torn last line of {} bytes (a write cut short) left out",
-                    replayed.torn_tail
-                )
-            } else {
-                String::new()
-            }
-        );
-    }
+        let torn = if replayed.torn_tail > 0 {
+            format!(
+                "; a torn last line of {} bytes (a write cut short) left out",
+                replayed.torn_tail
+            )
+        } else {
+            String::new()
+        };
+        format!(
+            "{}replay    {} journaled result(s) recomputed, all equal{torn}\n",
+            report(&replayed.state, replayed.result.as_ref()),
+            replayed.results_checked
+        )
+    };
+    emit(&text)?;
     Ok(ExitCode::SUCCESS)
 }

@@ -19,14 +19,14 @@ use super::event::{Event, JOURNAL_VERSION};
 #[derive(Debug, thiserror::Error)]
 pub enum JournalError {
     /// The file system refused.
-    #[error("journal {path}: cannot {action}: {source}")]
+    #[error("journal {}: cannot {action}: {cause}", path.display())]
     Io {
         /// The journal.
         path: PathBuf,
         /// What was being done (`"create"`, `"sync"`, ...).
         action: &'static str,
-        /// The cause.
-        source: std::io::Error,
+        /// The cause (in the message, not chained, so that it is said once).
+        cause: std::io::Error,
     },
     /// A journal is already there; a new session never overwrites one.
     #[error(
@@ -37,7 +37,7 @@ pub enum JournalError {
         path: PathBuf,
     },
     /// A complete line is not a valid event.
-    #[error("journal {path}, line {line}: {message}")]
+    #[error("journal {}, line {line}: {message}", path.display())]
     Corrupt {
         /// The journal.
         path: PathBuf,
@@ -47,7 +47,7 @@ pub enum JournalError {
         message: String,
     },
     /// The journal holds no complete event.
-    #[error("journal {path} is empty: the session never started")]
+    #[error("journal {} is empty: the session never started", path.display())]
     Empty {
         /// The journal.
         path: PathBuf,
@@ -75,10 +75,10 @@ pub struct Journal {
 
 fn io_error(path: &Path, action: &'static str) -> impl FnOnce(std::io::Error) -> JournalError {
     let path = path.to_path_buf();
-    move |source| JournalError::Io {
+    move |cause| JournalError::Io {
         path,
         action,
-        source,
+        cause,
     }
 }
 

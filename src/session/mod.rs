@@ -8,10 +8,13 @@
 pub mod arm;
 mod calib_bridge;
 pub mod cell_setup;
+pub mod demo;
 pub mod error;
 pub mod event;
+pub mod headless;
 pub mod journal;
 pub mod live;
+pub mod pendant;
 pub mod plan;
 pub mod replay;
 pub mod report;

@@ -92,4 +92,7 @@ pub enum Aim {
     Extra(usize),
     /// The verify touch on this known point, once there is a result.
     Verify(usize),
+    /// This very touch (role by position in the plan, index): a slot that is empty or the next
+    /// one of a role with room. A recording says which touch each snapshot is.
+    Slot(usize, usize),
 }

@@ -137,3 +137,13 @@ fn write_upload(out: &mut String, upload: &super::state::Upload) {
         }
     }
 }
+
+/// Writes `text` to stdout; a reader that closed the pipe early (`| head`) is not an error.
+pub fn emit(text: &str) -> std::io::Result<()> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Err(err) if err.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        other => other,
+    }
+}

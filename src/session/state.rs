@@ -125,12 +125,7 @@ impl SessionState {
                 if !finite(touch) {
                     return Err(self.misfit(event, "a value is not a finite number".to_string()));
                 }
-                let slots = &self.touches[r];
-                let fits = match slots.get(*index) {
-                    Some(slot) => slot.is_none(),
-                    None => *index == slots.len() && self.plan.roles[r].has_room(slots.len()),
-                };
-                if !fits {
+                if !self.slot_open(r, *index) {
                     return Err(self.misfit(
                         event,
                         format!(
@@ -278,6 +273,11 @@ impl SessionState {
 
     /// What the next touch is for, given what the operator aimed at.
     pub fn target(&self, aim: Aim) -> Target {
+        if let Aim::Slot(role, index) = aim
+            && self.slot_open(role, index)
+        {
+            return Target::Touch { role, index };
+        }
         if let Some((role, index)) = self.next_missing() {
             return Target::Touch { role, index };
         }
@@ -296,6 +296,18 @@ impl SessionState {
             // One verify touch is asked for after the first result; more on request.
             Aim::Auto if self.verifies.is_empty() && verifiable(0) => Target::Verify(0),
             _ => Target::Nothing,
+        }
+    }
+
+    /// Whether touch `index` of role `role` can be taken now: its slot is empty, or it is the
+    /// next one and the role has room.
+    pub fn slot_open(&self, role: usize, index: usize) -> bool {
+        let Some(slots) = self.touches.get(role) else {
+            return false;
+        };
+        match slots.get(index) {
+            Some(slot) => slot.is_none(),
+            None => index == slots.len() && self.plan.roles[role].has_room(index),
         }
     }
 
@@ -343,6 +355,13 @@ impl SessionState {
         doc.insert("units".into(), "mm".into());
         for (key, value) in &self.start.nominal {
             doc.insert(key.clone(), value.clone());
+        }
+        // The nominal part is touched the same way as the real one: give both sides the same
+        // approach, so that both orient their normals by the same rule.
+        if let Some(nominal) = doc.get_mut("nominal").and_then(|n| n.as_object_mut())
+            && let Some(approach) = measured.get(APPROACH_KEY)
+        {
+            nominal.insert(APPROACH_KEY.into(), approach.clone());
         }
         if self.start.method == PAIRED_METHOD {
             self.pair_nominal_with_touches(&mut doc);

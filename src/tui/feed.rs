@@ -7,19 +7,10 @@ use std::sync::mpsc::{self, Receiver, RecvTimeoutError, Sender};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-use nalgebra::Vector3;
-
-use super::update::{Effect, Feature, Msg};
+use super::update::{Effect, Msg};
 use crate::drivers::{ControllerLink, UserFrame};
 use crate::session::Arm;
-
-/// The operator's hand on a simulated robot: what `g` and the arrow keys do.
-pub trait Pendant: Send {
-    /// Moves the tool by `by` (base, mm), keeping its orientation.
-    fn jog(&mut self, by: Vector3<f64>) -> Result<(), String>;
-    /// Moves the tool onto a feature of the (real, hidden) part.
-    fn go_to(&mut self, feature: &Feature) -> Result<(), String>;
-}
+use crate::session::pendant::Pendant;
 
 /// The running feed.
 #[derive(Debug)]

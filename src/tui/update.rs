@@ -11,6 +11,7 @@ use nalgebra::{Isometry3, Vector3};
 use super::model::{Level, Model, Screen, UploadStage};
 use crate::drivers::FrameTolerance;
 use crate::session::journal::{default_path, utc_stamp};
+use crate::session::pendant::Feature;
 use crate::session::{Aim, Captured, Sample, Session, SessionError, Target};
 
 /// What happens to the TUI.
@@ -30,21 +31,6 @@ pub enum Msg {
     ReadBack(Result<(Isometry3<f64>, FrameTolerance), String>),
     /// A signal asked the program to end.
     Terminate,
-}
-
-/// A feature of the part the simulated robot is sent to with `g`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Feature {
-    /// The method.
-    pub method: String,
-    /// The role (or the known point's name for a verify touch).
-    pub role: String,
-    /// The touch's index in the role (0 for a verify touch).
-    pub index: usize,
-    /// Where the nominal part has it (base, mm), if known.
-    pub nominal: Option<[f64; 3]>,
-    /// Whether it is the verify touch.
-    pub verify: bool,
 }
 
 /// What the runtime must do for the model.
@@ -388,35 +374,6 @@ fn aim_verify(model: &mut Model) {
     }
 }
 
-/// The feature the current target asks for.
-pub fn target_feature(session: &Session) -> Option<Feature> {
-    let state = session.state();
-    let method = state.start().method.clone();
-    match session.target() {
-        Target::Touch { role, index } => {
-            let plan = &state.plan().roles[role];
-            Some(Feature {
-                method,
-                role: plan.name.clone(),
-                index,
-                nominal: plan.target(index),
-                verify: false,
-            })
-        }
-        Target::Verify(i) => {
-            let point = &state.start().verify_points[i];
-            Some(Feature {
-                method,
-                role: point.name.clone(),
-                index: 0,
-                nominal: Some(point.nominal),
-                verify: true,
-            })
-        }
-        Target::Nothing => None,
-    }
-}
-
 fn go_to_target(model: &mut Model) -> Vec<Effect> {
     if !model.cell.simulated {
         say(
@@ -426,7 +383,7 @@ fn go_to_target(model: &mut Model) -> Vec<Effect> {
         );
         return Vec::new();
     }
-    match model.session.as_ref().and_then(target_feature) {
+    match model.session.as_ref().and_then(Session::target_feature) {
         Some(feature) => {
             say(
                 model,

@@ -1,0 +1,132 @@
+//! The embedded demo cell: the example PLC cell (ABB IRB 2400, Modbus TCP, f32 registers) on
+//! the simulated controller, whose part sits off its nominal pose by a hidden offset.
+//!
+//! The cell file and its URDF are built into the binary, so the demo works on any machine;
+//! the simulated controller serves the cell's register map over a real Modbus TCP server on
+//! 127.0.0.1, and the station reads it through the same link as a real cell.
+
+use std::path::{Path, PathBuf};
+use std::time::{SystemTime, UNIX_EPOCH};
+
+use super::error::SessionError;
+use crate::cell::Cell;
+use crate::drivers::simulated::SimulatedController;
+use crate::drivers::{ControllerLink, Overrides, connect};
+
+/// The demo cell's file, as built in.
+pub const CELL_TEXT: &str = include_str!("../../config/cells/plc-modbus-f32.toml");
+/// The URDF the demo cell names, as built in.
+pub const URDF_TEXT: &str = include_str!("../../config/robots/abb_irb2400.urdf");
+/// Where the demo cell's file lives in the source tree (its name in journals and on screen).
+pub const CELL_NAME: &str = "config/cells/plc-modbus-f32.toml";
+/// The `path` a journal gives for the embedded demo cell.
+pub const EMBEDDED_PATH: &str = "<embedded demo> config/cells/plc-modbus-f32.toml";
+
+/// The robot file's name, relative to the cell file (as the cell names it).
+const URDF_RELATIVE: &str = "../robots/abb_irb2400.urdf";
+
+fn setup_error(what: &str, err: impl std::fmt::Display) -> SessionError {
+    SessionError::Link(format!("demo cell: {what}: {err}"))
+}
+
+/// Loads the built-in demo cell (through the same loader as any cell file: it is written to a
+/// scratch directory, loaded, and the directory removed).
+pub fn demo_cell() -> Result<Cell, SessionError> {
+    let nanos = SystemTime::now()
+        .duration_since(UNIX_EPOCH)
+        .map_or(0, |d| d.as_nanos());
+    let root: PathBuf =
+        std::env::temp_dir().join(format!("teach-station-demo-{}-{nanos}", std::process::id()));
+    let cell_path = root.join("cells/plc-modbus-f32.toml");
+    let write = || -> std::io::Result<()> {
+        std::fs::create_dir_all(root.join("cells"))?;
+        std::fs::create_dir_all(root.join("robots"))?;
+        std::fs::write(&cell_path, CELL_TEXT)?;
+        std::fs::write(root.join("cells").join(URDF_RELATIVE), URDF_TEXT)
+    };
+    let written = write();
+    let loaded = written
+        .map_err(|e| setup_error("cannot write its scratch copy", e))
+        .and_then(|()| Cell::load(&cell_path).map_err(|e| setup_error("cannot load", e)));
+    let _ = std::fs::remove_dir_all(&root);
+    let mut cell = loaded?;
+    cell.path = PathBuf::from(EMBEDDED_PATH);
+    Ok(cell)
+}
+
+/// Whether a journal's cell path names the embedded demo cell.
+pub fn is_demo(path: &str) -> bool {
+    path == EMBEDDED_PATH
+}
+
+/// The demo running: its cell, the simulated controller, and the station's link to it.
+pub struct Demo {
+    /// The cell.
+    pub cell: Cell,
+    /// The simulated controller (serving Modbus TCP on 127.0.0.1).
+    pub sim: SimulatedController,
+    /// The station's link to it: the cell's own Modbus driver, at the simulator's address.
+    pub link: Box<dyn ControllerLink>,
+}
+
+impl Demo {
+    /// Starts the simulated controller of `cell` and connects to it.
+    pub fn start(cell: Cell) -> Result<Self, SessionError> {
+        let sim = SimulatedController::start(&cell)
+            .map_err(|e| setup_error("cannot start the simulated controller", e))?;
+        let overrides = Overrides {
+            address: Some(sim.address().to_string()),
+            port: None,
+        };
+        let link = connect(&cell, &overrides).map_err(|e| setup_error("cannot connect", e))?;
+        Ok(Self { cell, sim, link })
+    }
+}
+
+/// The file of a recorded session of `method` in the source tree's `mocks/`.
+pub fn recording(method: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("mocks")
+        .join(format!("{method}.jsonl"))
+}
+
+/// How well a result found the simulator's hidden offset, where it matters: on the part.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HiddenCheck {
+    /// The largest distance between where the result and where the hidden offset put a
+    /// feature of the part (mm).
+    pub on_part_mm: f64,
+    /// The angle between the found and the hidden rotation (deg).
+    pub angle_deg: f64,
+}
+
+/// Compares a result's base correction with the hidden offset over the part's features
+/// (base, mm); None for a result without a base correction (`tcp`).
+pub fn hidden_check(
+    view: &super::ResultView,
+    hidden: &nalgebra::Isometry3<f64>,
+    features: &[[f64; 3]],
+) -> Option<HiddenCheck> {
+    let found = view.base_correction().ok()?;
+    let on_part_mm = features
+        .iter()
+        .map(|p| {
+            let p = nalgebra::Point3::from(*p);
+            (found * p - hidden * p).norm()
+        })
+        .fold(0.0, f64::max);
+    Some(HiddenCheck {
+        on_part_mm,
+        angle_deg: found.rotation.angle_to(&hidden.rotation).to_degrees(),
+    })
+}
+
+/// The features of a cell's part that move with it (all but `tcp`'s fixed point).
+pub fn part_features(cell: &Cell) -> Vec<[f64; 3]> {
+    cell.file
+        .part
+        .iter()
+        .filter(|(role, _)| role.as_str() != "flange_poses")
+        .flat_map(|(_, points)| points.iter().copied())
+        .collect()
+}

@@ -1,0 +1,89 @@
+//! The whole pipeline without a terminal, on a recorded session: replay driver, forward
+//! kinematics, calibration, upload to the simulated controller, read-back. `teach-station demo`.
+
+use std::path::Path;
+
+use nalgebra::Isometry3;
+
+use super::arm::Arm;
+use super::cell_setup::{frame_number, setup_of};
+use super::demo::Demo;
+use super::error::SessionError;
+use super::event::{Stillness, UploadVerified};
+use super::live::Session;
+use super::plan::Aim;
+use crate::cell::Cell;
+use crate::drivers::ControllerLink;
+use crate::drivers::replay::ReplayLink;
+
+/// A recorded session run through.
+pub struct Outcome {
+    /// The session (its journal holds every step).
+    pub session: Session,
+    /// The simulated controller's hidden offset (the truth the result should find).
+    pub hidden: Isometry3<f64>,
+    /// The upload's read-back verdict (None for `tcp`, which finds a tool).
+    pub upload: Option<UploadVerified>,
+    /// The snapshots captured from the recording.
+    pub touches: usize,
+}
+
+/// Every recorded snapshot is a touch the recorder took with the arm standing still, so a
+/// replayed session captures each as it comes.
+const RECORDED: Stillness = Stillness {
+    tolerance_deg: 0.01,
+    hold_s: 0.0,
+};
+
+/// Runs `method` on the recording at `recording` (made on `cell`'s simulated controller),
+/// journals it at `journal`, and uploads the result to a freshly started simulated controller.
+pub fn run_recording(
+    cell: &Cell,
+    method: &str,
+    recording: &Path,
+    journal: &Path,
+    started: &str,
+) -> Result<Outcome, SessionError> {
+    let link_error = |e: crate::drivers::DriverError| SessionError::Link(e.to_string());
+    let setup = setup_of(cell, frame_number(cell), RECORDED);
+    let mut session = Session::create(journal, setup.start(method, started)?)?;
+    let arm = Arm::new(cell.robot.clone(), cell.flange_T_tcp);
+    let mut replay = ReplayLink::open(recording).map_err(link_error)?;
+    let mut touches = 0;
+    while let Some(marker) = replay.touch_marker() {
+        let role = session
+            .state()
+            .plan()
+            .role_index(&marker.role)
+            .ok_or_else(|| {
+                SessionError::Link(format!(
+                    "{}: touch {} #{} is not a role of {method}",
+                    recording.display(),
+                    marker.role,
+                    marker.index + 1
+                ))
+            })?;
+        let snapshot = replay.read_snapshot().map_err(link_error)?;
+        let sample = arm
+            .sample(&snapshot)
+            .map_err(|e| SessionError::Link(format!("{}: {e}", recording.display())))?;
+        session.observe(sample);
+        session.aim(Aim::Slot(role, marker.index));
+        session.capture()?;
+        replay.captured();
+        touches += 1;
+    }
+    let mut demo = Demo::start(cell.clone())?;
+    let hidden = demo.sim.delta();
+    let upload = match session.upload_frame() {
+        Ok(_) => Some(session.upload(demo.link.as_mut())?),
+        Err(SessionError::Upload(_)) => None,
+        Err(err) => return Err(err),
+    };
+    Ok(Outcome {
+        session,
+        hidden,
+        upload,
+        touches,
+    })
+}

@@ -1,0 +1,132 @@
+//! The operator's hand on a simulated robot: what `g` and the jog keys do in the demo.
+//!
+//! A real robot is jogged from its own pendant; only the simulated controller takes these.
+
+#![allow(non_snake_case)]
+
+use nalgebra::{Point3, Translation3, Vector3};
+
+use super::live::Session;
+use super::plan::Target;
+use crate::drivers::simulated::{SimulatedController, TCP_POSES};
+
+/// A feature of the part the arm is sent to.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Feature {
+    /// The method.
+    pub method: String,
+    /// The role (or the known point's name for a verify touch).
+    pub role: String,
+    /// The touch's index in the role (0 for a verify touch).
+    pub index: usize,
+    /// Where the nominal part has it (base, mm), if known.
+    pub nominal: Option<[f64; 3]>,
+    /// Whether it is the verify touch.
+    pub verify: bool,
+}
+
+impl Session {
+    /// The feature the current target asks for.
+    pub fn target_feature(&self) -> Option<Feature> {
+        let state = self.state();
+        let method = state.start().method.clone();
+        match self.target() {
+            Target::Touch { role, index } => {
+                let plan = &state.plan().roles[role];
+                Some(Feature {
+                    method,
+                    role: plan.name.clone(),
+                    index,
+                    nominal: plan.target(index),
+                    verify: false,
+                })
+            }
+            Target::Verify(i) => {
+                let point = &state.start().verify_points[i];
+                Some(Feature {
+                    method,
+                    role: point.name.clone(),
+                    index: 0,
+                    nominal: Some(point.nominal),
+                    verify: true,
+                })
+            }
+            Target::Nothing => None,
+        }
+    }
+}
+
+/// Moves a robot as the operator would.
+pub trait Pendant: Send {
+    /// Moves the tool by `by` (base, mm), keeping its orientation.
+    fn jog(&mut self, by: Vector3<f64>) -> Result<(), String>;
+    /// Moves the tool onto a feature of the real part.
+    fn go_to(&mut self, feature: &Feature) -> Result<(), String>;
+}
+
+/// The simulated controller as a pendant: `g` touches the real (hidden) feature with the
+/// simulator's noise, the jog keys move the TCP by inverse kinematics.
+pub struct SimPendant {
+    sim: SimulatedController,
+    robot: crate::kinematics::Robot,
+    flange_T_tcp: nalgebra::Isometry3<f64>,
+}
+
+impl SimPendant {
+    /// A pendant on `sim`, whose arm is `robot` with tool `flange_T_tcp`.
+    pub fn new(
+        sim: SimulatedController,
+        robot: crate::kinematics::Robot,
+        flange_T_tcp: nalgebra::Isometry3<f64>,
+    ) -> Self {
+        Self {
+            sim,
+            robot,
+            flange_T_tcp,
+        }
+    }
+}
+
+/// The `tcp` method touches one fixed point from many orientations: the tilt (deg) and the
+/// azimuth (deg) of touch `index`, as the recordings use them.
+pub fn tcp_orientation(index: usize) -> (f64, f64) {
+    let azimuth =
+        360.0 * (index % TCP_POSES) as f64 / TCP_POSES as f64 + 17.0 * (index / TCP_POSES) as f64;
+    let tilt = if index == 0 {
+        0.0
+    } else {
+        25.0 + 5.0 * (index % 2) as f64
+    };
+    (tilt, azimuth)
+}
+
+impl Pendant for SimPendant {
+    fn jog(&mut self, by: Vector3<f64>) -> Result<(), String> {
+        let tcp = self
+            .robot
+            .base_T_tcp(self.sim.joints(), &self.flange_T_tcp)
+            .map_err(|e| e.to_string())?;
+        let target = Translation3::from(by) * tcp;
+        self.sim.move_tcp(&target).map_err(|e| e.to_string())
+    }
+
+    fn go_to(&mut self, feature: &Feature) -> Result<(), String> {
+        let nominal = feature
+            .nominal
+            .map(Point3::from)
+            .ok_or_else(|| format!("the cell has no nominal position for {}", feature.role))?;
+        let result = if feature.method == "tcp" {
+            // The verify touch of tcp is one more orientation after the planned ones.
+            let index = if feature.verify {
+                TCP_POSES + 1
+            } else {
+                feature.index
+            };
+            let (tilt, azimuth) = tcp_orientation(index);
+            self.sim.touch_tilted(&nominal, tilt, azimuth)
+        } else {
+            self.sim.touch(&nominal).map(|_| ())
+        };
+        result.map_err(|e| e.to_string())
+    }
+}
