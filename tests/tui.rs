@@ -38,6 +38,7 @@ fn model(journal: &Path) -> Model {
         link: "modbus-tcp 127.0.0.1:1502 unit 1".into(),
         joint_names: (1..=6).map(|i| format!("joint_{i}")).collect(),
         simulated: true,
+        hidden: None,
     };
     Model::new(cell, setup(), Some(journal.to_path_buf()), 1_700_000_000)
 }

@@ -1,12 +1,84 @@
-//! `teach-station tui` (not built yet).
+//! `teach-station tui` (and `teach-station` alone): the terminal UI on a cell, the embedded
+//! demo cell without `--config`.
 
+use std::path::PathBuf;
 use std::process::ExitCode;
+use std::time::SystemTime;
+
+use teach_station::drivers::Overrides;
+use teach_station::session::event::Stillness;
+use teach_station::tui::app::{Launch, launch};
+use teach_station::tui::run::run_loop;
 
 /// Arguments of `teach-station tui`.
 #[derive(Debug, Default, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// The cell file (TOML); without it, the embedded demo cell on the simulated controller.
+    #[arg(long, value_name = "CELL")]
+    pub config: Option<PathBuf>,
+    /// Start a session with this method at once (three-point, four-point, orthogonal-planes,
+    /// circle-datum, best-fit, tcp).
+    #[arg(long, value_name = "NAME")]
+    pub method: Option<String>,
+    /// Continue the session of this journal, on its cell and with its method.
+    #[arg(long, value_name = "JOURNAL", conflicts_with_all = ["config", "method", "journal"])]
+    pub resume: Option<PathBuf>,
+    /// The journal of a new session (default: sessions/<time>-<method>.jsonl).
+    #[arg(long, value_name = "PATH")]
+    pub journal: Option<PathBuf>,
+    /// The controller's Modbus TCP address instead of the cell's.
+    #[arg(long, value_name = "HOST:PORT")]
+    pub address: Option<String>,
+    /// The controller's serial device instead of the cell's (serial, Modbus RTU, slcan).
+    #[arg(long, value_name = "PATH")]
+    pub port: Option<String>,
+    /// The user frame number to upload to (default: the cell's).
+    #[arg(long, value_name = "N")]
+    pub frame_number: Option<u32>,
+    /// A touch is taken when no joint moves more than this (deg; default 0.01)...
+    #[arg(long, value_name = "DEG")]
+    pub still_tolerance: Option<f64>,
+    /// ...for this long (s; default 0.5).
+    #[arg(long, value_name = "S")]
+    pub still_hold: Option<f64>,
+}
 
 /// Runs `teach-station tui`.
-pub fn run(_args: Args) -> anyhow::Result<ExitCode> {
-    anyhow::bail!("`tui` is not built yet")
+pub fn run(args: Args) -> anyhow::Result<ExitCode> {
+    let default = Stillness::default();
+    let stillness = Stillness {
+        tolerance_deg: args.still_tolerance.unwrap_or(default.tolerance_deg),
+        hold_s: args.still_hold.unwrap_or(default.hold_s),
+    };
+    if !(stillness.tolerance_deg > 0.0 && stillness.tolerance_deg.is_finite()) {
+        anyhow::bail!("--still-tolerance must be a positive number of degrees");
+    }
+    if !(stillness.hold_s >= 0.0 && stillness.hold_s.is_finite()) {
+        anyhow::bail!("--still-hold must be zero or a positive number of seconds");
+    }
+    let app = launch(
+        &Launch {
+            cell: args.config,
+            method: args.method,
+            resume: args.resume,
+            journal: args.journal,
+            overrides: Overrides {
+                address: args.address,
+                port: args.port,
+            },
+            frame_number: args.frame_number,
+            stillness: Some(stillness),
+        },
+        SystemTime::now(),
+    )?;
+    let model = run_loop(app.model, app.feed, app.inbox)?;
+    if let Some(session) = &model.session {
+        println!(
+            "journal {} ({} touches): continue with `teach-station tui --resume {}`",
+            session.journal_path().display(),
+            session.state().total_touches(),
+            session.journal_path().display()
+        );
+    }
+    Ok(ExitCode::SUCCESS)
 }

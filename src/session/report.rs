@@ -92,17 +92,7 @@ fn write_result(out: &mut String, result: &SolveResult, view: &ResultView) {
         );
     }
     for w in &view.warnings {
-        let at = w
-            .role
-            .as_ref()
-            .map(|role| {
-                format!(
-                    "{role}{}: ",
-                    w.index.map_or(String::new(), |i| format!(" #{}", i + 1))
-                )
-            })
-            .unwrap_or_default();
-        let _ = writeln!(out, "warning   {at}{}", w.message);
+        let _ = writeln!(out, "warning   {}", w.text());
     }
 }
 

@@ -56,6 +56,24 @@ pub struct Warning {
     pub message: String,
 }
 
+impl Warning {
+    /// The warning in one line, led by the touch or role it names (once, even when the
+    /// message already starts with the role).
+    pub fn text(&self) -> String {
+        let at = match (&self.role, self.index) {
+            (Some(role), Some(i)) => format!("{role} #{}", i + 1),
+            (Some(role), None) => role.clone(),
+            _ => return self.message.clone(),
+        };
+        let message = self
+            .role
+            .as_ref()
+            .and_then(|role| self.message.strip_prefix(&format!("{role}: ")))
+            .unwrap_or(&self.message);
+        format!("{at}: {message}")
+    }
+}
+
 /// What the session reads from a result.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 pub struct ResultView {

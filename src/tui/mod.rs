@@ -5,6 +5,7 @@
 //! [`view::view`] draws the model and nothing else, so every screen is tested on ratatui's
 //! `TestBackend`. No math and no protocol code here: that is the session's and the drivers'.
 
+pub mod app;
 pub mod feed;
 pub mod keys;
 pub mod model;

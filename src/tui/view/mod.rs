@@ -20,7 +20,7 @@ use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::style::{Color, Style};
 use ratatui::widgets::{Block, Borders, Paragraph, Wrap};
 
-use super::model::{Model, Screen, UploadStage};
+use super::model::{Model, Screen};
 
 /// The smallest terminal the panels fit in.
 pub const MIN_WIDTH: u16 = 80;
@@ -56,9 +56,7 @@ pub fn view(model: &Model, frame: &mut Frame) {
         Screen::Method { choice } => method::render(model, choice, frame, main),
         Screen::Teach => teach(model, frame, main),
     }
-    if !matches!(model.upload, UploadStage::Idle) {
-        upload::render_popup(model, frame, main);
-    }
+    upload::render_popup(model, frame, main);
     if model.help {
         help::render(model, frame, main);
     }
@@ -68,7 +66,7 @@ fn teach(model: &Model, frame: &mut Frame, area: Rect) {
     let [left, right] =
         Layout::horizontal([Constraint::Percentage(42), Constraint::Percentage(58)]).areas(area);
     let [now_area, touches_area, residuals_area] = Layout::vertical([
-        Constraint::Length(7),
+        Constraint::Length(8),
         Constraint::Min(5),
         Constraint::Percentage(35),
     ])

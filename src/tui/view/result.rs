@@ -10,6 +10,7 @@ use ratatui::widgets::{Paragraph, Wrap};
 use super::{panel, xyz};
 use crate::pose::VendorPoses;
 use crate::session::ResultView;
+use crate::session::demo::hidden_check;
 use crate::tui::model::Model;
 
 fn frame_lines(view: &ResultView) -> Vec<Line<'static>> {
@@ -55,14 +56,24 @@ pub fn render(model: &Model, frame: &mut Frame, area: Rect) {
                 view.method, result.touches
             ))];
             lines.extend(frame_lines(view));
-            for w in &view.warnings {
-                let at = match (&w.role, w.index) {
-                    (Some(role), Some(i)) => format!("{role} #{}: ", i + 1),
-                    (Some(role), None) => format!("{role}: "),
-                    _ => String::new(),
-                };
+            if let Some(check) = model
+                .cell
+                .hidden
+                .as_ref()
+                .and_then(|(offset, features)| hidden_check(view, offset, features))
+            {
                 lines.push(Line::from(Span::styled(
-                    format!("warning: {at}{}", w.message),
+                    format!(
+                        "demo check: every part feature within {:.3} mm of where the simulator's \
+                         hidden offset puts it (rotation {:.4} deg)",
+                        check.on_part_mm, check.angle_deg
+                    ),
+                    Style::new().fg(Color::Magenta),
+                )));
+            }
+            for w in &view.warnings {
+                lines.push(Line::from(Span::styled(
+                    format!("warning: {}", w.text()),
                     Style::new().fg(Color::Yellow),
                 )));
             }

@@ -28,10 +28,9 @@ fn pose_lines(title: &str, pose: Option<&nalgebra::Isometry3<f64>>) -> Vec<Line<
     lines
 }
 
-/// Draws the popup over `area` while an upload is under way or just finished.
+/// Draws the popup over `area` while an upload is under way or waits for confirmation.
 pub fn render_popup(model: &Model, frame: &mut Frame, area: Rect) {
-    let (title, mut lines) = match &model.upload {
-        UploadStage::Idle => return,
+    let (title, lines) = match &model.upload {
         UploadStage::Reading { frame_number, .. } => (
             "Upload",
             vec![Line::from(format!("reading user frame {frame_number}..."))],
@@ -70,30 +69,9 @@ pub fn render_popup(model: &Model, frame: &mut Frame, area: Rect) {
                 "writing user frame {frame_number}, then reading it back..."
             ))],
         ),
-        UploadStage::Done(v) => (
-            "Upload: done",
-            vec![Line::from(Span::styled(
-                format!(
-                    "user frame {} {}: {:.4} mm, {:.5} deg between written and read back",
-                    v.frame_number,
-                    if v.ok { "verified" } else { "DIFFERS" },
-                    v.position_error,
-                    v.angle_error_deg
-                ),
-                Style::new().fg(if v.ok { Color::Green } else { Color::Red }),
-            ))],
-        ),
-        UploadStage::Failed(text) => (
-            "Upload: failed",
-            vec![Line::from(Span::styled(
-                text.clone(),
-                Style::new().fg(Color::Red),
-            ))],
-        ),
+        // The outcome is in the Result panel and the message line: no popup to dismiss.
+        UploadStage::Idle | UploadStage::Done(_) | UploadStage::Failed(_) => return,
     };
-    if !matches!(model.upload, UploadStage::Confirm { .. }) {
-        lines.push(Line::from("(u uploads again; the popup stays until then)"));
-    }
     let height = (lines.len() as u16 + 2).min(area.height);
     let popup = area.centered(Constraint::Percentage(80), Constraint::Length(height));
     frame.render_widget(Clear, popup);

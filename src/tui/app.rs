@@ -1,0 +1,138 @@
+//! Starting the TUI: the cell (a file, the embedded demo, or the one a journal names), its
+//! link and feed, the setup, and the session when `--method` or `--resume` gives one.
+
+use std::path::PathBuf;
+use std::sync::mpsc::{self, Receiver};
+use std::time::{Duration, SystemTime, UNIX_EPOCH};
+
+use super::feed::Feed;
+use super::model::{CellInfo, Model};
+use super::update::Msg;
+use crate::cell::Cell;
+use crate::drivers::{Overrides, connect};
+use crate::session::cell_setup::{frame_number, setup_of};
+use crate::session::demo::{Demo, demo_cell, is_demo, part_features};
+use crate::session::event::Stillness;
+use crate::session::journal::{self, default_path};
+use crate::session::pendant::{Pendant, SimPendant};
+use crate::session::{Arm, Event, Session, SessionError};
+
+/// How often the feed reads a joint snapshot.
+pub const FEED_PERIOD: Duration = Duration::from_millis(50);
+
+/// What the TUI is started on (the command line's `tui` options).
+#[derive(Debug, Clone, Default)]
+pub struct Launch {
+    /// The cell file (None: the embedded demo cell).
+    pub cell: Option<PathBuf>,
+    /// Skip the method choice.
+    pub method: Option<String>,
+    /// Continue the session of this journal (its cell and method).
+    pub resume: Option<PathBuf>,
+    /// Where a new session's journal goes.
+    pub journal: Option<PathBuf>,
+    /// Overrides of the cell's wiring.
+    pub overrides: Overrides,
+    /// The user frame to upload to (default: the cell's).
+    pub frame_number: Option<u32>,
+    /// When a touch may be captured (default: 0.01 deg for 0.5 s).
+    pub stillness: Option<Stillness>,
+}
+
+/// A TUI ready to run: the model, the feed thread and its answers.
+pub struct App {
+    /// The model.
+    pub model: Model,
+    /// The feed thread.
+    pub feed: Feed,
+    /// Its answers.
+    pub inbox: Receiver<Msg>,
+}
+
+fn cell_changed(path: &str, was: &str, is: &str) -> SessionError {
+    SessionError::Link(format!(
+        "cell file {path} changed since the session began (sha256 {} then, {} now): a resumed \
+         session must use the same robot, tool and part; restore the file or start a new session",
+        was.get(..12).unwrap_or(was),
+        is.get(..12).unwrap_or(is)
+    ))
+}
+
+/// The cell of a launch: the journal's when resuming, else the file, else the demo.
+fn load_cell(launch: &Launch) -> Result<Cell, SessionError> {
+    let load =
+        |path: &std::path::Path| Cell::load(path).map_err(|e| SessionError::Link(e.to_string()));
+    if let Some(journal) = &launch.resume {
+        let contents = journal::read(journal)?;
+        // Reading checked that the first event is the start.
+        let Some(Event::Start(start)) = contents.events.first() else {
+            return Err(SessionError::Event {
+                number: 1,
+                event: "start",
+                message: "missing".into(),
+            });
+        };
+        let cell = if is_demo(&start.cell.path) {
+            demo_cell()?
+        } else {
+            load(std::path::Path::new(&start.cell.path))?
+        };
+        if cell.hash != start.cell.hash {
+            return Err(cell_changed(&start.cell.path, &start.cell.hash, &cell.hash));
+        }
+        return Ok(cell);
+    }
+    match &launch.cell {
+        Some(path) => load(path),
+        None => demo_cell(),
+    }
+}
+
+/// Starts everything but the terminal.
+pub fn launch(launch: &Launch, now: SystemTime) -> Result<App, SessionError> {
+    let cell = load_cell(launch)?;
+    let demo = is_demo(&cell.path.to_string_lossy());
+    let (link, pendant, hidden): (_, Option<Box<dyn Pendant>>, _) = if demo {
+        let Demo { cell: _, sim, link } = Demo::start(cell.clone())?;
+        let hidden = (sim.delta(), part_features(&cell));
+        let pendant = SimPendant::new(sim, cell.robot.clone(), cell.flange_T_tcp);
+        (link, Some(Box::new(pendant)), Some(hidden))
+    } else {
+        let link =
+            connect(&cell, &launch.overrides).map_err(|e| SessionError::Link(e.to_string()))?;
+        (link, None, None)
+    };
+    let arm = Arm::new(cell.robot.clone(), cell.flange_T_tcp);
+    let info = CellInfo {
+        name: cell.file.name.clone(),
+        link: if demo {
+            format!("{} (simulated controller)", link.describe())
+        } else {
+            link.describe()
+        },
+        joint_names: arm.joint_names(),
+        simulated: demo,
+        hidden,
+    };
+    let setup = setup_of(
+        &cell,
+        launch.frame_number.unwrap_or_else(|| frame_number(&cell)),
+        launch.stillness.unwrap_or_default(),
+    );
+    let started = now.duration_since(UNIX_EPOCH).map_or(0, |d| d.as_secs());
+    let mut model = Model::new(info, setup, launch.journal.clone(), started);
+    if let Some(journal) = &launch.resume {
+        model = model.with_session(Session::resume(journal)?);
+    } else if let Some(method) = &launch.method {
+        let path = launch
+            .journal
+            .clone()
+            .unwrap_or_else(|| default_path(now, method));
+        let start = model.setup.start(method, &journal::utc_stamp(started))?;
+        model = model.with_session(Session::create(&path, start)?);
+    }
+    let (out, inbox) = mpsc::channel();
+    let feed = Feed::spawn(link, arm, pendant, FEED_PERIOD, out)
+        .map_err(|e| SessionError::Link(format!("cannot start the feed thread: {e}")))?;
+    Ok(App { model, feed, inbox })
+}
