@@ -1,5 +1,7 @@
 //! The TUI's screens drawn into ratatui's `TestBackend`: what the operator sees at each step.
 
+mod session_support;
+
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -7,10 +9,14 @@ use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
+use teach_station::drivers::FrameTolerance;
+use teach_station::session::Target;
+use teach_station::session::cell_setup::setup_of;
 use teach_station::session::event::{CellRef, Stillness};
 use teach_station::session::{MethodSetup, Sample, Setup};
+use teach_station::tui::model::UploadStage;
 use teach_station::tui::model::{CellInfo, Model, Screen};
-use teach_station::tui::{Msg, update, view};
+use teach_station::tui::{Effect, Msg, update, view};
 
 fn setup() -> Setup {
     let mut methods = BTreeMap::new();
@@ -112,7 +118,7 @@ fn choosing_a_method_opens_the_teach_screen() {
     for needle in [
         "method circle-datum",
         "Touch circle #1 (of 3+)",
-        "around the circle's edge",
+        "bore or boss edge",
         "circle #3",
         "feature #1",
         "arm: moving",
@@ -185,4 +191,216 @@ fn print_teach_screen() {
     update(&mut model, Msg::Sample(sample(2, 1.0)));
     println!("{}", screen(&model, 160, 50));
     println!("{}", screen(&model, 80, 24));
+}
+
+/// A model on the example cell (its part, its hidden offset) with a session of `method`.
+fn cell_model(journal: &Path, method: &str) -> (Model, session_support::Operator) {
+    let cell = session_support::cell();
+    let info = CellInfo {
+        name: cell.file.name.clone(),
+        link: "Modbus TCP 127.0.0.1:1502 unit 1 (simulated controller)".into(),
+        joint_names: (1..=6).map(|i| format!("joint_{i}")).collect(),
+        simulated: true,
+        hidden: Some((session_support::delta(&cell), vec![[800.0, -150.0, 400.0]])),
+    };
+    let setup = setup_of(&cell, 1, session_support::STILL);
+    let mut model = Model::new(info, setup, Some(journal.to_path_buf()), 1_700_000_000);
+    teach_station::tui::update::start_session(&mut model, method);
+    assert_eq!(model.screen, Screen::Teach, "{:?}", model.message);
+    (model, session_support::Operator::new(&cell, 0.02))
+}
+
+/// Holds the arm on the target and presses Enter.
+fn touch(model: &mut Model, op: &mut session_support::Operator) {
+    op.hold_on_target(model.session.as_mut().unwrap());
+    model.live = model.session.as_ref().unwrap().latest().cloned();
+    key(model, KeyCode::Enter);
+}
+
+fn touch_plan(model: &mut Model, op: &mut session_support::Operator) {
+    while let Target::Touch { .. } = model.session.as_ref().unwrap().target() {
+        touch(model, op);
+    }
+}
+
+#[test]
+fn result_screen_shows_vendor_formats_residual_bars_and_the_demo_check() {
+    let dir = tempfile::tempdir().unwrap();
+    let (mut model, mut op) = cell_model(&dir.path().join("j.jsonl"), "circle-datum");
+    touch_plan(&mut model, &mut op);
+    let text = screen(&model, 160, 50);
+    for needle in [
+        "circle-datum from 5 touches",
+        "measured frame (upload this)",
+        "FANUC   X,Y,Z,W,P,R",
+        "KUKA    X,Y,Z,A,B,C",
+        "ABB     [x,y,z],[q]",
+        "Yaskawa X,Y,Z,Rx,Ry,Rz",
+        "UR      p[x,y,z,r]",
+        "residuals  rms",
+        "Residuals (mm)",
+        "circle #1",
+        "feature #1",
+        "demo check: every part feature within",
+        "Verify: touch origin #1",
+    ] {
+        assert!(text.contains(needle), "missing {needle:?} in\n{text}");
+    }
+    assert!(text.contains('█'), "no bars:\n{text}");
+    assert!(text.contains("✓ circle #4"), "{text}");
+    // The verify touch, then its error on screen.
+    touch(&mut model, &mut op);
+    let text = screen(&model, 160, 50);
+    assert!(text.contains("verify origin #1:"), "{text}");
+    assert!(text.contains("Every touch is there."), "{text}");
+}
+
+#[test]
+fn redo_from_the_list_asks_for_the_touch_again() {
+    let dir = tempfile::tempdir().unwrap();
+    let (mut model, mut op) = cell_model(&dir.path().join("j.jsonl"), "three-point");
+    touch_plan(&mut model, &mut op);
+    // The selection follows the last capture (xy_plane #1); Shift-Tab goes back one.
+    key(&mut model, KeyCode::BackTab);
+    key(&mut model, KeyCode::Char('r'));
+    let text = screen(&model, 160, 50);
+    assert!(text.contains("x_axis #1 thrown away"), "{text}");
+    assert!(text.contains("Touch x_axis #1"), "{text}");
+    assert!(text.contains("▶ x_axis #1"), "{text}");
+    assert!(text.contains("no result yet"), "{text}");
+    touch(&mut model, &mut op);
+    assert!(screen(&model, 160, 50).contains("three-point from 3 touches"));
+}
+
+#[test]
+fn upload_asks_shows_old_and_new_then_the_read_back() {
+    let dir = tempfile::tempdir().unwrap();
+    let (mut model, mut op) = cell_model(&dir.path().join("j.jsonl"), "three-point");
+    touch_plan(&mut model, &mut op);
+    let effects = update(
+        &mut model,
+        Msg::Key(KeyEvent::new(KeyCode::Char('u'), KeyModifiers::NONE)),
+    );
+    assert_eq!(effects, vec![Effect::ReadFrame(1)]);
+    assert!(screen(&model, 160, 50).contains("reading user frame 1"));
+    update(&mut model, Msg::OldFrame(Ok(Some(Isometry3::identity()))));
+    let text = screen(&model, 160, 50);
+    for needle in [
+        "Upload: confirm",
+        "Write user frame 1",
+        "it holds now",
+        "new",
+        "y: write and verify",
+        " y  write",
+        "cancel",
+    ] {
+        assert!(text.contains(needle), "missing {needle:?} in\n{text}");
+    }
+    // Any other key does nothing; y writes.
+    key(&mut model, KeyCode::Enter);
+    assert!(matches!(model.upload, UploadStage::Confirm { .. }));
+    let effects = update(
+        &mut model,
+        Msg::Key(KeyEvent::new(KeyCode::Char('y'), KeyModifiers::NONE)),
+    );
+    let Some(Effect::WriteFrame {
+        frame_number: 1,
+        frame,
+    }) = effects.first().cloned()
+    else {
+        panic!("{effects:?}");
+    };
+    assert!(screen(&model, 160, 50).contains("writing user frame 1"));
+    update(&mut model, Msg::Written(Ok(())));
+    let tolerance = FrameTolerance {
+        position_mm: 1e-3,
+        rotation_rad: 1e-6,
+    };
+    update(&mut model, Msg::ReadBack(Ok((frame, tolerance))));
+    let text = screen(&model, 160, 50);
+    assert!(
+        text.contains("uploaded user frame 1: read back OK"),
+        "{text}"
+    );
+    assert!(text.contains("written and verified"), "{text}");
+    assert!(!text.contains("Upload: confirm"), "{text}");
+    // A read-back that differs is said so, in red words.
+    update(
+        &mut model,
+        Msg::Key(KeyEvent::new(KeyCode::Char('u'), KeyModifiers::NONE)),
+    );
+    update(&mut model, Msg::OldFrame(Err("timeout".into())));
+    assert!(screen(&model, 160, 50).contains("(the controller did not say)"));
+    key(&mut model, KeyCode::Char('y'));
+    update(&mut model, Msg::Written(Ok(())));
+    let off = nalgebra::Translation3::new(0.5, 0.0, 0.0) * frame;
+    update(&mut model, Msg::ReadBack(Ok((off, tolerance))));
+    let text = screen(&model, 160, 50);
+    assert!(text.contains("read back DIFFERS"), "{text}");
+}
+
+#[test]
+fn upload_cancelled_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let (mut model, mut op) = cell_model(&dir.path().join("j.jsonl"), "three-point");
+    touch_plan(&mut model, &mut op);
+    key(&mut model, KeyCode::Char('u'));
+    update(&mut model, Msg::OldFrame(Ok(None)));
+    let effects = update(
+        &mut model,
+        Msg::Key(KeyEvent::new(KeyCode::Esc, KeyModifiers::NONE)),
+    );
+    assert!(effects.is_empty());
+    assert_eq!(model.upload, UploadStage::Idle);
+    assert!(screen(&model, 160, 50).contains("upload cancelled: nothing written"));
+    assert!(model.session.as_ref().unwrap().state().uploads().is_empty());
+}
+
+#[test]
+fn capture_while_moving_is_refused_on_screen() {
+    let dir = tempfile::tempdir().unwrap();
+    let (mut model, _) = cell_model(&dir.path().join("j.jsonl"), "three-point");
+    update(&mut model, Msg::Sample(sample(1, 0.0)));
+    key(&mut model, KeyCode::Enter);
+    let text = screen(&model, 160, 50);
+    assert!(text.contains("the arm is moving: hold it still"), "{text}");
+    update(&mut model, Msg::LinkFault("timeout after 500 ms".into()));
+    key(&mut model, KeyCode::Enter);
+    let text = screen(&model, 160, 50);
+    assert!(text.contains("FAULT: timeout after 500 ms"), "{text}");
+    assert!(
+        text.contains("no live position from the controller"),
+        "{text}"
+    );
+}
+
+#[test]
+fn g_and_the_arrows_ask_the_simulated_robot() {
+    let dir = tempfile::tempdir().unwrap();
+    let (mut model, _) = cell_model(&dir.path().join("j.jsonl"), "circle-datum");
+    let effects = update(
+        &mut model,
+        Msg::Key(KeyEvent::new(KeyCode::Char('g'), KeyModifiers::NONE)),
+    );
+    let Some(Effect::GoTo(feature)) = effects.first() else {
+        panic!("{effects:?}");
+    };
+    assert_eq!((feature.role.as_str(), feature.index), ("circle", 0));
+    assert_eq!(feature.nominal, Some([1030.0, 0.0, 400.0]));
+    key(&mut model, KeyCode::Char('+'));
+    let effects = update(
+        &mut model,
+        Msg::Key(KeyEvent::new(KeyCode::Left, KeyModifiers::NONE)),
+    );
+    assert_eq!(
+        effects,
+        vec![Effect::Jog(nalgebra::Vector3::new(-10.0, 0.0, 0.0))]
+    );
+    model.cell.simulated = false;
+    let effects = update(
+        &mut model,
+        Msg::Key(KeyEvent::new(KeyCode::Char('g'), KeyModifiers::NONE)),
+    );
+    assert!(effects.is_empty());
+    assert!(screen(&model, 160, 50).contains("jog the real one from its pendant"));
 }
