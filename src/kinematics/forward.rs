@@ -7,7 +7,7 @@ use nalgebra::Isometry3;
 use super::error::KinematicsError;
 use super::frame::Frame;
 use super::limits::JointLimit;
-use super::robot::Robot;
+use super::robot::{Robot, Step};
 
 impl Robot {
     /// Checks a joint vector (rad and mm): its length, that every value is finite and inside
@@ -76,6 +76,17 @@ impl Robot {
     /// The flange frame for `q`: the fixed parts and the joints' own motions, base to tip.
     #[inline]
     pub(crate) fn flange_frame(&self, q: &[f64]) -> Frame {
+        self.walk(q, |_, _| {})
+    }
+
+    /// Walks the chain from the base for `q`, calling `at_joint` with each joint and its frame
+    /// (after the fixed part before it, before its own motion); returns the flange frame.
+    ///
+    /// The joints' trigonometry is done in chunks before their frames are composed, so that
+    /// the calls run back to back and the frame stays in registers.
+    #[inline(always)]
+    pub(crate) fn walk(&self, q: &[f64], mut at_joint: impl FnMut(&Step, &Frame)) -> Frame {
+        const CHUNK: usize = 8;
         assert!(
             q.len() >= self.dof(),
             "joint vector of {} values for a robot with {} joints",
@@ -83,9 +94,16 @@ impl Robot {
             self.dof()
         );
         let mut frame = Frame::identity();
-        for step in &self.steps {
-            step.before.apply(&mut frame);
-            step.apply(&mut frame, q);
+        for steps in self.steps.chunks(CHUNK) {
+            let mut motions = [(0.0, 0.0); CHUNK];
+            for (motion, step) in motions.iter_mut().zip(steps) {
+                *motion = step.motion(q);
+            }
+            for (step, motion) in steps.iter().zip(motions) {
+                step.before.apply(&mut frame);
+                at_joint(step, &frame);
+                step.apply(&mut frame, motion);
+            }
         }
         self.tip_fixed.apply(&mut frame);
         frame

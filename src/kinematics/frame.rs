@@ -127,10 +127,10 @@ impl Axis {
         }
     }
 
-    /// `frame = frame · Rot(axis, angle)`: only the two columns that move are touched.
+    /// `frame = frame · Rot(axis, angle)` given `(sin, cos)` of the angle: only the two
+    /// columns that move are touched.
     #[inline(always)]
-    pub fn rotate(&self, frame: &mut Frame, angle: f64) {
-        let (s, c) = angle.sin_cos();
+    pub fn rotate(&self, frame: &mut Frame, (s, c): (f64, f64)) {
         let r = &mut frame.rotation;
         // Rot about +i turns column j toward column k, (i, j, k) cyclic; a negative axis flips s.
         let mut turn = |j: usize, k: usize, s: f64| {
@@ -144,7 +144,11 @@ impl Axis {
             Axis::Y { negative } => turn(2, 0, sign(negative)),
             Axis::Z { negative } => turn(0, 1, sign(negative)),
             Axis::General(a) => {
-                *r *= Rotation3::from_axis_angle(a, angle).into_inner();
+                // Rodrigues: c·I + s·[a]× + (1 − c)·a·aᵀ
+                let a = a.into_inner();
+                let rodrigues =
+                    Matrix3::identity() * c + a.cross_matrix() * s + a * a.transpose() * (1.0 - c);
+                *r *= rodrigues;
             }
         }
     }
@@ -189,7 +193,7 @@ mod tests {
             assert!(!matches!(axis, Axis::General(_)), "{v:?} not classified");
             assert_eq!(axis.vector(), v);
             let mut f = start;
-            axis.rotate(&mut f, 0.7);
+            axis.rotate(&mut f, 0.7f64.sin_cos());
             let expected = start.rotation
                 * Rotation3::from_axis_angle(&Unit::new_normalize(v), 0.7).into_inner();
             assert!(close(&f.rotation, &expected), "{v:?}");

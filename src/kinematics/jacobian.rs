@@ -40,17 +40,12 @@ impl Robot {
         flange_T_tcp: &Frame,
         jacobian: &mut Matrix6xX<f64>,
     ) -> Frame {
-        assert!(q.len() >= self.dof(), "joint vector too short");
         // Each joint's axis and origin in the base frame.
         let mut axes: Vec<(Vector3<f64>, Vector3<f64>)> = Vec::with_capacity(self.steps.len());
-        let mut frame = Frame::identity();
-        for step in &self.steps {
-            step.before.apply(&mut frame);
+        let flange = self.walk(q, |step, frame| {
             axes.push((frame.rotation * step.axis.vector(), frame.translation));
-            step.apply(&mut frame, q);
-        }
-        self.tip_fixed.apply(&mut frame);
-        let tcp = frame.then(flange_T_tcp);
+        });
+        let tcp = flange.then(flange_T_tcp);
         jacobian.fill(0.0);
         for (step, (axis, origin)) in self.steps.iter().zip(&axes) {
             let (linear, angular) = if step.prismatic {

@@ -25,6 +25,7 @@ mod parse;
 mod rng;
 mod robot;
 mod tree;
+mod trig;
 mod units;
 
 pub use error::{IkError, KinematicsError, ModelError};

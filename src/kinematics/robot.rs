@@ -8,6 +8,7 @@ use super::error::KinematicsError;
 use super::frame::{Axis, Fixed, Frame};
 use super::limits::JointLimit;
 use super::parse::{self, TEXT_ORIGIN};
+use super::trig::sin_cos;
 
 /// Which chain of the URDF tree to use. `None` picks the default.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
@@ -53,14 +54,26 @@ impl Step {
         self.multiplier * q[self.variable] + self.offset
     }
 
-    /// `frame = frame · joint(value)`: the joint's own rotation or translation.
+    /// What the joint's motion needs for `q`: `(sin, cos)` of a rotation, or
+    /// `(distance, 0)` for a translation. Kept apart from [`Step::apply`] so that the
+    /// trigonometry of several joints runs together, without spilling the frame.
     #[inline(always)]
-    pub(crate) fn apply(&self, frame: &mut Frame, q: &[f64]) {
+    pub(crate) fn motion(&self, q: &[f64]) -> (f64, f64) {
         let value = self.value(q);
         if self.prismatic {
-            self.axis.translate(frame, value);
+            (value, 0.0)
         } else {
-            self.axis.rotate(frame, value);
+            sin_cos(value)
+        }
+    }
+
+    /// `frame = frame · joint`, with `motion` from [`Step::motion`].
+    #[inline(always)]
+    pub(crate) fn apply(&self, frame: &mut Frame, motion: (f64, f64)) {
+        if self.prismatic {
+            self.axis.translate(frame, motion.0);
+        } else {
+            self.axis.rotate(frame, motion);
         }
     }
 }
