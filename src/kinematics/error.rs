@@ -6,12 +6,12 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum KinematicsError {
     /// The URDF file could not be read.
-    #[error("cannot read URDF file {}: {source}", path.display())]
+    #[error("cannot read URDF file {}: {error}", path.display())]
     Read {
         /// The file.
         path: PathBuf,
         /// Why.
-        source: std::io::Error,
+        error: std::io::Error,
     },
     /// The URDF is not valid XML or not a valid URDF document.
     #[error("{origin}{}: {message}", line.map(|l| format!(", line {l}")).unwrap_or_default())]
@@ -32,7 +32,7 @@ pub enum KinematicsError {
         problem: ModelError,
     },
     /// A joint vector of the wrong length.
-    #[error("expected {expected} joint values ({}), got {got}", names.join(", "))]
+    #[error("expected {}, got {got}", expected_values(names))]
     JointCount {
         /// The number of joints of the chain.
         expected: usize,
@@ -148,6 +148,13 @@ pub enum ModelError {
         /// What is wrong.
         problem: String,
     },
+}
+
+fn expected_values(names: &[String]) -> String {
+    match names.len() {
+        0 => "no joint values (the chain has no movable joint)".to_string(),
+        n => format!("{n} joint values ({})", names.join(", ")),
+    }
 }
 
 fn suggest(close: &[String]) -> String {

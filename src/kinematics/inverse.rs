@@ -44,6 +44,8 @@ impl Default for IkOptions {
 const LAMBDA_START: f64 = 1e-3;
 const LAMBDA_MIN: f64 = 1e-12;
 const LAMBDA_MAX: f64 = 1e8;
+/// Steps taken after the tolerance is met, while they still reduce the error.
+const POLISH_STEPS: usize = 2;
 
 /// Where one attempt ended.
 struct Attempt {
@@ -128,25 +130,26 @@ impl Robot {
         let mut tcp = self.tcp_and_jacobian(&q, tool, &mut jacobian);
         let mut error = weighted_error(target, &tcp, scale);
         let mut lambda = LAMBDA_START;
+        let mut polished = 0;
         for _ in 0..options.max_iterations {
             let (position, rotation) = split(&error, scale);
             if position <= options.position_tolerance_mm
                 && rotation <= options.rotation_tolerance_rad
             {
-                break;
+                // Converged: a few more steps (while they help) take the error from the
+                // tolerance down to rounding, as the convergence is quadratic here.
+                polished += 1;
+                if polished > POLISH_STEPS {
+                    break;
+                }
             }
             let mut weighted = jacobian.clone();
             weighted.fixed_rows_mut::<3>(3).scale_mut(scale);
             let normal: DMatrix<f64> = weighted.transpose() * &weighted;
             let gradient: DVector<f64> = weighted.transpose() * error;
-            let largest = normal.diagonal().max().max(f64::MIN_POSITIVE);
             let mut improved = false;
             while lambda <= LAMBDA_MAX {
-                let mut damped = normal.clone();
-                for i in 0..n {
-                    damped[(i, i)] += lambda * (normal[(i, i)] + 1e-9 * largest);
-                }
-                let Some(step) = damped.cholesky().map(|c| c.solve(&gradient)) else {
+                let Some(step) = self.bounded_step(&q, &normal, &gradient, lambda) else {
                     lambda *= 10.0;
                     continue;
                 };
@@ -177,6 +180,49 @@ impl Robot {
             q,
             position_error,
             rotation_error,
+        }
+    }
+}
+
+impl Robot {
+    /// The damped Gauss-Newton step `(N + λ·(diag N + ε))⁻¹ g` from `q`, with the joints that
+    /// sit on a limit and would be pushed past it held still (and the step solved again for
+    /// the others), so that a clamped joint does not slow the convergence of the rest.
+    fn bounded_step(
+        &self,
+        q: &[f64],
+        normal: &DMatrix<f64>,
+        gradient: &DVector<f64>,
+        lambda: f64,
+    ) -> Option<DVector<f64>> {
+        let n = self.dof();
+        let largest = normal.diagonal().max().max(f64::MIN_POSITIVE);
+        let mut held = vec![false; n];
+        loop {
+            let mut damped = normal.clone();
+            let mut g = gradient.clone();
+            for i in 0..n {
+                damped[(i, i)] += lambda * (normal[(i, i)] + 1e-9 * largest);
+                if held[i] {
+                    damped.row_mut(i).fill(0.0);
+                    damped.column_mut(i).fill(0.0);
+                    damped[(i, i)] = 1.0;
+                    g[i] = 0.0;
+                }
+            }
+            let step = damped.cholesky()?.solve(&g);
+            let mut changed = false;
+            for (i, limit) in self.joints.iter().enumerate() {
+                let pushed = (q[i] <= limit.lower && step[i] < 0.0)
+                    || (q[i] >= limit.upper && step[i] > 0.0);
+                if pushed && !held[i] {
+                    held[i] = true;
+                    changed = true;
+                }
+            }
+            if !changed {
+                return Some(step);
+            }
         }
     }
 }

@@ -9,9 +9,9 @@ pub const TEXT_ORIGIN: &str = "URDF text";
 
 /// Reads and parses a URDF file.
 pub(crate) fn read_file(path: &Path) -> Result<(urdf_rs::Robot, String), KinematicsError> {
-    let text = std::fs::read_to_string(path).map_err(|source| KinematicsError::Read {
+    let text = std::fs::read_to_string(path).map_err(|error| KinematicsError::Read {
         path: path.to_path_buf(),
-        source,
+        error,
     })?;
     let origin = path.display().to_string();
     parse(&text, &origin).map(|robot| (robot, origin))
