@@ -563,3 +563,295 @@ mod inverse {
         assert!(robot.inverse(&target, &tool(), &[9.0; 6], &options).is_ok());
     }
 }
+
+mod bad_input {
+    use super::*;
+    use teach_station::kinematics::{KinematicsError, ModelError};
+
+    fn fixture() -> Robot {
+        let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/every_joint.urdf");
+        Robot::from_urdf_file(file, ChainSpec::default()).unwrap()
+    }
+
+    /// A URDF with links `a`, `b`, `c` and the given joints.
+    fn urdf(joints: &str) -> String {
+        format!("<robot name='t'><link name='a'/><link name='b'/><link name='c'/>{joints}</robot>")
+    }
+
+    fn joint(name: &str, kind: &str, parent: &str, child: &str, extra: &str) -> String {
+        format!(
+            "<joint name='{name}' type='{kind}'><parent link='{parent}'/><child link='{child}'/>{extra}</joint>"
+        )
+    }
+
+    const LIMIT: &str = "<limit lower='-1' upper='1' effort='1' velocity='1'/>";
+
+    fn model_error(text: &str, spec: ChainSpec) -> ModelError {
+        match Robot::from_urdf_str(text, spec) {
+            Err(KinematicsError::Model { origin, problem }) => {
+                assert_eq!(origin, "URDF text");
+                problem
+            }
+            other => panic!("expected a model error, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn missing_file() {
+        let err =
+            Robot::from_urdf_file("/nonexistent/robot.urdf", ChainSpec::default()).unwrap_err();
+        assert!(matches!(err, KinematicsError::Read { .. }), "{err:?}");
+        assert!(err.to_string().contains("/nonexistent/robot.urdf"), "{err}");
+    }
+
+    #[test]
+    fn malformed_file_names_file_and_line() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("broken.urdf");
+        std::fs::write(
+            &path,
+            "<robot name='r'>\n  <link name='a'/>\n  <joint name='j' type='fixed'>\n  </joint\n</robot>\n",
+        )
+        .unwrap();
+        let err = Robot::from_urdf_file(&path, ChainSpec::default()).unwrap_err();
+        let message = err.to_string();
+        assert!(
+            message.starts_with(&path.display().to_string()),
+            "{message}"
+        );
+        assert!(
+            matches!(err, KinematicsError::Parse { line: Some(5), .. }),
+            "{err:?}"
+        );
+        assert!(message.contains(", line 5: column"), "{message}");
+        // Empty, cut short, or not XML at all.
+        for text in ["", "<robot name='r'><link name='a'/>", "hello"] {
+            let err = Robot::from_urdf_str(text, ChainSpec::default()).unwrap_err();
+            assert!(err.to_string().contains("cut short"), "{err}");
+        }
+        // A URDF-level error (unknown joint type): the line is found from the value.
+        let text = "<robot name='r'>\n<link name='a'/>\n<link name='b'/>\n<joint name='j' type='hinge'>\n\
+                    <parent link='a'/><child link='b'/></joint>\n</robot>";
+        let err = Robot::from_urdf_str(text, ChainSpec::default()).unwrap_err();
+        assert!(
+            matches!(err, KinematicsError::Parse { line: Some(4), .. }),
+            "{err:?}"
+        );
+        assert!(err.to_string().contains("line 4"), "{err}");
+    }
+
+    #[test]
+    fn unknown_tip_lists_close_names() {
+        let file = robots_dir().join("abb_irb2400.urdf");
+        let err = Robot::from_urdf_file(&file, ChainSpec::to_tip("tool1")).unwrap_err();
+        let message = err.to_string();
+        assert!(message.contains("abb_irb2400.urdf"), "{message}");
+        assert!(
+            message.contains("\"tool1\"") && message.contains("did you mean tool0"),
+            "{message}"
+        );
+        let spec = ChainSpec {
+            base: Some("bse_link".into()),
+            tip: None,
+        };
+        let err = Robot::from_urdf_file(&file, spec).unwrap_err();
+        assert!(
+            err.to_string().contains("asked as base") && err.to_string().contains("base_link"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn no_path_between_base_and_tip() {
+        let file = robots_dir().join("panda_erd.urdf");
+        let spec = ChainSpec {
+            base: Some("panda_leftfinger".into()),
+            tip: Some("panda_hand_tcp".into()),
+        };
+        let err = Robot::from_urdf_file(file, spec).unwrap_err();
+        let message = err.to_string();
+        assert!(
+            message.contains("no chain from base link \"panda_leftfinger\""),
+            "{message}"
+        );
+        assert!(message.contains("panda_link0 > panda_link1"), "{message}");
+    }
+
+    #[test]
+    fn tree_problems() {
+        let two_roots = urdf(&joint("j", "fixed", "a", "b", ""));
+        assert!(
+            matches!(model_error(&two_roots, ChainSpec::default()), ModelError::Roots { roots } if roots == ["a", "c"])
+        );
+        // With a base named, a second root does not matter.
+        let spec = ChainSpec {
+            base: Some("a".into()),
+            tip: None,
+        };
+        assert_eq!(
+            Robot::from_urdf_str(&two_roots, spec).unwrap().tip_link(),
+            "b"
+        );
+
+        let two_parents =
+            urdf(&(joint("j1", "fixed", "a", "c", "") + &joint("j2", "fixed", "b", "c", "")));
+        assert!(matches!(
+            model_error(&two_parents, ChainSpec::default()),
+            ModelError::NotATree { .. }
+        ));
+
+        let missing = urdf(&joint("j", "fixed", "a", "d", ""));
+        let err = model_error(&missing, ChainSpec::default());
+        assert!(
+            matches!(&err, ModelError::MissingLink { role: "child", .. }),
+            "{err:?}"
+        );
+
+        let duplicate =
+            urdf(&(joint("j", "fixed", "a", "b", "") + &joint("j", "fixed", "b", "c", "")));
+        assert!(matches!(
+            model_error(&duplicate, ChainSpec::default()),
+            ModelError::Duplicate { what: "joint", .. }
+        ));
+    }
+
+    #[test]
+    fn joint_problems() {
+        let chain = |second: &str| urdf(&(joint("j1", "revolute", "a", "b", LIMIT) + second));
+        let zero_axis = chain(&joint(
+            "j2",
+            "revolute",
+            "b",
+            "c",
+            &format!("<axis xyz='0 0 0'/>{LIMIT}"),
+        ));
+        assert!(
+            model_error(&zero_axis, ChainSpec::default())
+                .to_string()
+                .contains("axis")
+        );
+        let no_limit = chain(&joint("j2", "revolute", "b", "c", ""));
+        let message = model_error(&no_limit, ChainSpec::default()).to_string();
+        assert!(
+            message.contains("\"j2\"") && message.contains("<limit"),
+            "{message}"
+        );
+        let bad_mimic = chain(&joint(
+            "j2",
+            "revolute",
+            "b",
+            "c",
+            &format!("{LIMIT}<mimic joint='jx'/>"),
+        ));
+        assert!(
+            model_error(&bad_mimic, ChainSpec::default())
+                .to_string()
+                .contains("\"jx\"")
+        );
+        let mimic_loop = urdf(
+            &(joint(
+                "j1",
+                "revolute",
+                "a",
+                "b",
+                &format!("{LIMIT}<mimic joint='j2'/>"),
+            ) + &joint(
+                "j2",
+                "revolute",
+                "b",
+                "c",
+                &format!("{LIMIT}<mimic joint='j1'/>"),
+            )),
+        );
+        assert!(
+            model_error(&mimic_loop, ChainSpec::default())
+                .to_string()
+                .contains("loop")
+        );
+        let floating = chain(&joint("j2", "floating", "b", "c", ""));
+        assert!(matches!(
+            model_error(&floating, ChainSpec::default()),
+            ModelError::UnsupportedJoint { .. }
+        ));
+        // The fixture's floating camera joint is fine off the chain, refused on it.
+        let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/every_joint.urdf");
+        let err = Robot::from_urdf_file(file, ChainSpec::to_tip("camera")).unwrap_err();
+        assert!(
+            err.to_string().contains("camera_mount") && err.to_string().contains("floating"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn bad_joint_vectors() {
+        let robot = fixture();
+        let err = robot.base_T_flange(&[0.0; 5]).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "expected 6 joint values (j1, j2, j3, j4, j6, j7), got 5"
+        );
+        let err = robot
+            .base_T_flange(&[0.0, f64::NAN, 0.0, 0.0, 0.0, 0.0])
+            .unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "joint j2: value NaN is not a finite number"
+        );
+        let err = robot
+            .base_T_flange(&[0.0, 0.0, 0.0, f64::INFINITY, 0.0, 0.0])
+            .unwrap_err();
+        assert!(matches!(err, KinematicsError::NotFinite { .. }));
+        // Out of limits: in degrees for a revolute joint, in mm for a prismatic one.
+        let err = robot
+            .base_T_flange(&[3.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+            .unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "joint j1: 171.8873° is outside its limits [-166.1578°, 166.1578°]"
+        );
+        let err = robot
+            .base_T_flange(&[0.0, 0.0, 260.0, 0.0, 0.0, 0.0])
+            .unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "joint j3: 260.0000 mm is outside its limits [-100.0000 mm, 250.0000 mm]"
+        );
+        // A mimic joint pushed out of its own limits by the joint that drives it.
+        let err = robot
+            .base_T_flange(&[0.0, -1.95, 0.0, 0.0, 0.0, 0.0])
+            .unwrap_err();
+        assert!(
+            err.to_string()
+                .starts_with("joint j5_mimic (driven by j2): "),
+            "{err}"
+        );
+        // A continuous joint has no limits.
+        assert!(
+            robot
+                .base_T_flange(&[0.0, 0.0, 0.0, 100.0, 0.0, 0.0])
+                .is_ok()
+        );
+        // Values on a limit, through a degree round trip, are accepted.
+        let q = robot
+            .joints_from_degrees(&[2.9f64.to_degrees(), 0.0, 250.0, 0.0, 80.0, 0.0])
+            .unwrap();
+        assert!(robot.base_T_flange(&q).is_ok());
+        // The same checks for the TCP and the Jacobian.
+        assert!(robot.base_T_tcp(&[0.0; 7], &tool()).is_err());
+        assert!(robot.jacobian(&[0.0; 7], &tool()).is_err());
+    }
+
+    /// Pinocchio's reference vectors for the panda are outside its joint limits (joint 4 must
+    /// be negative): the checked FK says so.
+    #[test]
+    fn panda_reference_zeros_are_out_of_limits() {
+        let robot =
+            Robot::from_urdf_file(robots_dir().join("panda_erd.urdf"), ChainSpec::default())
+                .unwrap();
+        let err = robot.base_T_flange(&[0.0; 7]).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "joint panda_joint4: 0.0000° is outside its limits [-176.0012°, -3.9992°]"
+        );
+    }
+}

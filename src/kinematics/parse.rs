@@ -23,6 +23,10 @@ pub(crate) fn parse(text: &str, origin: &str) -> Result<urdf_rs::Robot, Kinemati
         let message = err.to_string();
         let (line, message) = match xml_position(&message) {
             Some((line, reason)) => (Some(line), reason),
+            None if message == "No elements found" => (
+                None,
+                "no complete XML element: the file is empty, cut short, or not XML".to_string(),
+            ),
             None => (find_line(text, &message), message),
         };
         KinematicsError::Parse {
@@ -101,7 +105,8 @@ mod tests {
 
     #[test]
     fn not_xml() {
-        let (line, _) = line_of("this is not a URDF");
+        let (line, message) = line_of("this is not a URDF");
         assert_eq!(line, None);
+        assert!(message.contains("not XML"), "{message}");
     }
 }
