@@ -340,7 +340,7 @@ fn all_robots() -> Vec<(String, Robot)> {
         .collect();
     files.sort();
     files.push(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/every_joint.urdf"));
-    files
+    let mut robots: Vec<(String, Robot)> = files
         .iter()
         .map(|f| {
             let name = f.file_stem().unwrap().to_string_lossy().to_string();
@@ -349,7 +349,11 @@ fn all_robots() -> Vec<(String, Robot)> {
                 Robot::from_urdf_file(f, ChainSpec::default()).unwrap(),
             )
         })
-        .collect()
+        .collect();
+    // The fixture's pinch chain: a mimic joint on the chain driven by a joint off it.
+    let pinch = Robot::from_urdf_file(files.last().unwrap(), ChainSpec::to_tip("pinch")).unwrap();
+    robots.push(("every_joint pinch".to_string(), pinch));
+    robots
 }
 
 /// A random joint vector inside the limits (continuous joints: within a turn), a little away
@@ -539,6 +543,31 @@ mod inverse {
         );
     }
 
+    /// A chain without joints: FK is the fixed transform, IK reaches only that pose.
+    #[test]
+    fn chain_without_joints() {
+        let spec = ChainSpec {
+            base: Some("link_6".into()),
+            tip: Some("tool0".into()),
+        };
+        let robot = Robot::from_urdf_file(robots_dir().join("abb_irb2400.urdf"), spec).unwrap();
+        assert_eq!(robot.dof(), 0);
+        let flange = robot.base_T_flange(&[]).unwrap();
+        assert!((flange.rotation.angle() - std::f64::consts::FRAC_PI_2).abs() < 1e-9);
+        let options = IkOptions::default();
+        let none = nalgebra::Isometry3::identity();
+        assert_eq!(
+            robot.inverse(&flange, &none, &[], &options).unwrap(),
+            Vec::<f64>::new()
+        );
+        let elsewhere = nalgebra::Isometry3::translation(1.0, 0.0, 0.0);
+        let result = robot.inverse(&elsewhere, &none, &[], &options);
+        assert!(
+            matches!(result, Err(IkError::Unreachable { .. })),
+            "{result:?}"
+        );
+    }
+
     #[test]
     fn bad_seed_or_target() {
         let robot =
@@ -715,59 +744,30 @@ mod bad_input {
         ));
     }
 
+    /// The model error of a URDF text with the default chain, as the user reads it.
+    fn problem(text: &str) -> String {
+        model_error(text, ChainSpec::default()).to_string()
+    }
+
+    /// A revolute joint with limits and `extra` elements.
+    fn revolute(name: &str, parent: &str, child: &str, extra: &str) -> String {
+        joint(name, "revolute", parent, child, &format!("{LIMIT}{extra}"))
+    }
+
     #[test]
     fn joint_problems() {
-        let chain = |second: &str| urdf(&(joint("j1", "revolute", "a", "b", LIMIT) + second));
-        let zero_axis = chain(&joint(
-            "j2",
-            "revolute",
-            "b",
-            "c",
-            &format!("<axis xyz='0 0 0'/>{LIMIT}"),
-        ));
-        assert!(
-            model_error(&zero_axis, ChainSpec::default())
-                .to_string()
-                .contains("axis")
-        );
-        let no_limit = chain(&joint("j2", "revolute", "b", "c", ""));
-        let message = model_error(&no_limit, ChainSpec::default()).to_string();
+        let chain = |second: &str| urdf(&(revolute("j1", "a", "b", "") + second));
+        assert!(problem(&chain(&revolute("j2", "b", "c", "<axis xyz='0 0 0'/>"))).contains("axis"));
+        let message = problem(&chain(&joint("j2", "revolute", "b", "c", "")));
         assert!(
             message.contains("\"j2\"") && message.contains("<limit"),
             "{message}"
         );
-        let bad_mimic = chain(&joint(
-            "j2",
-            "revolute",
-            "b",
-            "c",
-            &format!("{LIMIT}<mimic joint='jx'/>"),
-        ));
-        assert!(
-            model_error(&bad_mimic, ChainSpec::default())
-                .to_string()
-                .contains("\"jx\"")
-        );
-        let mimic_loop = urdf(
-            &(joint(
-                "j1",
-                "revolute",
-                "a",
-                "b",
-                &format!("{LIMIT}<mimic joint='j2'/>"),
-            ) + &joint(
-                "j2",
-                "revolute",
-                "b",
-                "c",
-                &format!("{LIMIT}<mimic joint='j1'/>"),
-            )),
-        );
-        assert!(
-            model_error(&mimic_loop, ChainSpec::default())
-                .to_string()
-                .contains("loop")
-        );
+        let message = problem(&chain(&revolute("j2", "b", "c", "<mimic joint='jx'/>")));
+        assert!(message.contains("\"jx\""), "{message}");
+        let mimic_loop = revolute("j1", "a", "b", "<mimic joint='j2'/>")
+            + &revolute("j2", "b", "c", "<mimic joint='j1'/>");
+        assert!(problem(&urdf(&mimic_loop)).contains("loop"));
         let floating = chain(&joint("j2", "floating", "b", "c", ""));
         assert!(matches!(
             model_error(&floating, ChainSpec::default()),

@@ -73,8 +73,8 @@ impl Robot {
         if !finite(base_T_tcp) || !finite(flange_T_tcp) {
             return Err(IkError::NotFiniteTarget);
         }
-        let clamped: Vec<f64> = self
-            .joints
+        let limits = self.effective_limits();
+        let clamped: Vec<f64> = limits
             .iter()
             .zip(seed_q)
             .map(|(l, &v)| l.clamp(v))
@@ -82,28 +82,53 @@ impl Robot {
         self.check_joints(&clamped).map_err(IkError::Seed)?;
 
         let tool = Frame::from_isometry(flange_T_tcp);
+        let reached = |a: &Attempt| {
+            a.position_error <= options.position_tolerance_mm
+                && a.rotation_error <= options.rotation_tolerance_rad
+        };
+        let score = |a: &Attempt| a.position_error / self.scale() + a.rotation_error;
         let mut rng = SplitMix64::new(options.random_seed);
-        let mut best: Option<Attempt> = None;
-        let mut start = clamped;
-        for _ in 0..=options.restarts {
-            let attempt = self.attempt(base_T_tcp, &tool, start, options);
-            if attempt.position_error <= options.position_tolerance_mm
-                && attempt.rotation_error <= options.rotation_tolerance_rad
-            {
-                return Ok(wrap_continuous(&self.joints, attempt.q));
+        let mut best = self.attempt(base_T_tcp, &tool, clamped, &limits, options);
+        for _ in 0..options.restarts {
+            if reached(&best) {
+                break;
             }
-            let score = |a: &Attempt| a.position_error / self.scale() + a.rotation_error;
-            if best.as_ref().is_none_or(|b| score(&attempt) < score(b)) {
-                best = Some(attempt);
+            let start = limits.iter().map(|l| random_in(l, &mut rng)).collect();
+            let attempt = self.attempt(base_T_tcp, &tool, start, &limits, options);
+            if score(&attempt) < score(&best) {
+                best = attempt;
             }
-            start = self.joints.iter().map(|l| random_in(l, &mut rng)).collect();
         }
-        let best = best.expect("at least one attempt ran");
-        Err(IkError::Unreachable {
-            position_error_mm: best.position_error,
-            rotation_error_deg: best.rotation_error.to_degrees(),
-            best: wrap_continuous(&self.joints, best.q),
-        })
+        let done = reached(&best);
+        let q = wrap_continuous(&self.joints, best.q);
+        if done {
+            Ok(q)
+        } else {
+            Err(IkError::Unreachable {
+                position_error_mm: best.position_error,
+                rotation_error_deg: best.rotation_error.to_degrees(),
+                best: q,
+            })
+        }
+    }
+
+    /// The joint vector's limits narrowed so that every mimic joint stays inside its own:
+    /// `lower ≤ multiplier · q + offset ≤ upper` bounds `q` too.
+    fn effective_limits(&self) -> Vec<JointLimit> {
+        let mut limits = self.joints.clone();
+        for driven in &self.driven {
+            let step = &self.steps[driven.step];
+            let m = step.multiplier;
+            if m == 0.0 {
+                continue;
+            }
+            let a = (driven.limit.lower - step.offset) / m;
+            let b = (driven.limit.upper - step.offset) / m;
+            let limit = &mut limits[step.variable];
+            limit.lower = limit.lower.max(a.min(b));
+            limit.upper = limit.upper.min(a.max(b));
+        }
+        limits
     }
 
     /// The length that weighs a rotation error against a position error: one radian counts
@@ -122,12 +147,13 @@ impl Robot {
         target: &Isometry3<f64>,
         tool: &Frame,
         mut q: Vec<f64>,
+        limits: &[JointLimit],
         options: &IkOptions,
     ) -> Attempt {
         let n = self.dof();
         let scale = self.scale();
         let mut jacobian = Matrix6xX::zeros(n);
-        let mut tcp = self.tcp_and_jacobian(&q, tool, &mut jacobian);
+        let tcp = self.tcp_and_jacobian(&q, tool, &mut jacobian);
         let mut error = weighted_error(target, &tcp, scale);
         let mut lambda = LAMBDA_START;
         let mut polished = 0;
@@ -149,12 +175,11 @@ impl Robot {
             let gradient: DVector<f64> = weighted.transpose() * error;
             let mut improved = false;
             while lambda <= LAMBDA_MAX {
-                let Some(step) = self.bounded_step(&q, &normal, &gradient, lambda) else {
+                let Some(step) = bounded_step(&q, limits, &normal, &gradient, lambda) else {
                     lambda *= 10.0;
                     continue;
                 };
-                let candidate: Vec<f64> = self
-                    .joints
+                let candidate: Vec<f64> = limits
                     .iter()
                     .zip(q.iter().zip(step.iter()))
                     .map(|(l, (v, d))| l.clamp(v + d))
@@ -163,8 +188,8 @@ impl Robot {
                 let candidate_error = weighted_error(target, &candidate_tcp, scale);
                 if candidate_error.norm_squared() < error.norm_squared() {
                     q = candidate;
-                    tcp = self.tcp_and_jacobian(&q, tool, &mut jacobian);
-                    error = weighted_error(target, &tcp, scale);
+                    self.tcp_and_jacobian(&q, tool, &mut jacobian);
+                    error = candidate_error;
                     lambda = (lambda / 10.0).max(LAMBDA_MIN);
                     improved = true;
                     break;
@@ -184,45 +209,43 @@ impl Robot {
     }
 }
 
-impl Robot {
-    /// The damped Gauss-Newton step `(N + λ·(diag N + ε))⁻¹ g` from `q`, with the joints that
-    /// sit on a limit and would be pushed past it held still (and the step solved again for
-    /// the others), so that a clamped joint does not slow the convergence of the rest.
-    fn bounded_step(
-        &self,
-        q: &[f64],
-        normal: &DMatrix<f64>,
-        gradient: &DVector<f64>,
-        lambda: f64,
-    ) -> Option<DVector<f64>> {
-        let n = self.dof();
-        let largest = normal.diagonal().max().max(f64::MIN_POSITIVE);
-        let mut held = vec![false; n];
-        loop {
-            let mut damped = normal.clone();
-            let mut g = gradient.clone();
-            for i in 0..n {
-                damped[(i, i)] += lambda * (normal[(i, i)] + 1e-9 * largest);
-                if held[i] {
-                    damped.row_mut(i).fill(0.0);
-                    damped.column_mut(i).fill(0.0);
-                    damped[(i, i)] = 1.0;
-                    g[i] = 0.0;
-                }
+/// The damped Gauss-Newton step `(N + λ·(diag N + ε))⁻¹ g` from `q`, with the joints that
+/// sit on a limit and would be pushed past it held still (and the step solved again for
+/// the others), so that a clamped joint does not slow the convergence of the rest.
+fn bounded_step(
+    q: &[f64],
+    limits: &[JointLimit],
+    normal: &DMatrix<f64>,
+    gradient: &DVector<f64>,
+    lambda: f64,
+) -> Option<DVector<f64>> {
+    let n = q.len();
+    let largest = normal.diagonal().max().max(f64::MIN_POSITIVE);
+    let mut held = vec![false; n];
+    loop {
+        let mut damped = normal.clone();
+        let mut g = gradient.clone();
+        for i in 0..n {
+            damped[(i, i)] += lambda * (normal[(i, i)] + 1e-9 * largest);
+            if held[i] {
+                damped.row_mut(i).fill(0.0);
+                damped.column_mut(i).fill(0.0);
+                damped[(i, i)] = 1.0;
+                g[i] = 0.0;
             }
-            let step = damped.cholesky()?.solve(&g);
-            let mut changed = false;
-            for (i, limit) in self.joints.iter().enumerate() {
-                let pushed = (q[i] <= limit.lower && step[i] < 0.0)
-                    || (q[i] >= limit.upper && step[i] > 0.0);
-                if pushed && !held[i] {
-                    held[i] = true;
-                    changed = true;
-                }
+        }
+        let step = damped.cholesky()?.solve(&g);
+        let mut changed = false;
+        for (i, limit) in limits.iter().enumerate() {
+            let pushed =
+                (q[i] <= limit.lower && step[i] < 0.0) || (q[i] >= limit.upper && step[i] > 0.0);
+            if pushed && !held[i] {
+                held[i] = true;
+                changed = true;
             }
-            if !changed {
-                return Some(step);
-            }
+        }
+        if !changed {
+            return Some(step);
         }
     }
 }
