@@ -350,3 +350,20 @@ fn points_keep_their_bits_through_the_journal() {
     let flange = &live[0][0].as_ref().unwrap().flange;
     assert!(isometry_from_rows(flange, "flange").is_ok());
 }
+
+#[test]
+fn one_stand_gives_one_touch() {
+    let cell = cell();
+    let dir = tempfile::tempdir().unwrap();
+    let (mut session, _) = new_session(dir.path(), &cell, "circle-datum");
+    let mut op = Operator::new(&cell, 0.0);
+    op.touch(&mut session);
+    // Enter again without moving: refused, nothing journaled.
+    let err = session.capture().unwrap_err();
+    assert!(matches!(err, SessionError::NotMoved { .. }), "{err}");
+    assert!(err.to_string().contains("circle #1"), "{err}");
+    assert_eq!(session.state().total_touches(), 1);
+    // After a move, the next touch is taken.
+    op.touch(&mut session);
+    assert_eq!(session.state().total_touches(), 2);
+}

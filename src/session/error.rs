@@ -43,6 +43,12 @@ pub enum SessionError {
         /// How long it must (s).
         hold_s: f64,
     },
+    /// The arm has not moved since the last touch: the same spot would be taken twice.
+    #[error("the arm has not moved since {last} was taken: go to the next feature first")]
+    NotMoved {
+        /// The touch taken at this spot.
+        last: String,
+    },
     /// Every touch of the plan is there and nothing else was chosen.
     #[error(
         "nothing to touch: every role is complete (choose a role for one more touch, or verify)"

@@ -27,6 +27,8 @@ pub struct Session {
     latest: Option<Sample>,
     aim: Aim,
     solve_error: Option<String>,
+    /// The still period of the last capture, and what it took: one stand, one touch.
+    last_capture: Option<(f64, String)>,
 }
 
 /// What a capture took.
@@ -77,6 +79,7 @@ impl Session {
             latest: None,
             aim: Aim::Auto,
             solve_error: None,
+            last_capture: None,
         }
     }
 
@@ -144,7 +147,26 @@ impl Session {
                 hold_s: self.still.rule().hold_s,
             });
         }
+        if let Some((since, last)) = &self.last_capture
+            && self.still.since() == Some(*since)
+        {
+            return Err(SessionError::NotMoved { last: last.clone() });
+        }
         let touch = sample.touch();
+        let since = self.still.since();
+        let captured = self.take(touch)?;
+        if let Some(since) = since {
+            let what = match &captured {
+                Captured::Touch { role, index } => format!("{role} #{}", index + 1),
+                Captured::Verify { name, .. } => format!("the verify touch on {name}"),
+            };
+            self.last_capture = Some((since, what));
+        }
+        Ok(captured)
+    }
+
+    /// Journals `touch` for the current target.
+    fn take(&mut self, touch: super::event::Touch) -> Result<Captured, SessionError> {
         match self.target() {
             Target::Touch { role, index } => {
                 let role = self.state.plan().roles[role].name.clone();

@@ -59,6 +59,11 @@ impl StillDetector {
         }
     }
 
+    /// When the current still period began (the snapshot time), if there is one.
+    pub fn since(&self) -> Option<f64> {
+        self.anchor.as_ref().map(|(since, _)| *since)
+    }
+
     /// Whether the arm has stood still for the hold time.
     pub fn is_still(&self) -> bool {
         self.anchor.is_some() && self.still_for() >= self.rule.hold_s

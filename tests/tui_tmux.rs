@@ -1,0 +1,414 @@
+//! The binary in a real terminal (tmux): a complete circle-datum session on the demo cell with
+//! upload, the terminal restored after `q` and after SIGTERM, and `kill -9` at random moments
+//! followed by `--resume` (every touch shown as captured is in the journal and comes back).
+//!
+//! Skips, saying so, only when tmux is not installed (`apt-get install -y tmux`).
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+use rand::{Rng, SeedableRng};
+use teach_station::session::SessionState;
+use teach_station::session::journal;
+
+const BIN: &str = env!("CARGO_BIN_EXE_teach-station");
+const WIDTH: u16 = 160;
+const HEIGHT: u16 = 50;
+
+fn have_tmux() -> bool {
+    let found = Command::new("tmux")
+        .arg("-V")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !found {
+        eprintln!(
+            "SKIPPED: tmux is not installed (apt-get install -y tmux); the TUI end-to-end tests did not run"
+        );
+    }
+    found
+}
+
+/// A tmux server of its own with one pane running a shell command.
+struct Tmux {
+    socket: String,
+}
+
+impl Tmux {
+    fn start(name: &str, dir: &Path, command: &str) -> Self {
+        let socket = format!("ts-{name}-{}", std::process::id());
+        let tmux = Self { socket };
+        let status = Command::new("tmux")
+            .args([
+                "-L",
+                &tmux.socket,
+                "-f",
+                "/dev/null",
+                "new-session",
+                "-d",
+                "-s",
+                "t",
+            ])
+            .args(["-x", &WIDTH.to_string(), "-y", &HEIGHT.to_string(), "-c"])
+            .arg(dir)
+            .arg(command)
+            .status()
+            .unwrap();
+        assert!(status.success(), "tmux new-session failed");
+        tmux
+    }
+
+    fn tmux(&self, args: &[&str]) -> String {
+        let out = Command::new("tmux")
+            .args(["-L", &self.socket])
+            .args(args)
+            .output()
+            .unwrap();
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    }
+
+    fn keys(&self, keys: &[&str]) {
+        let mut args = vec!["send-keys", "-t", "t"];
+        args.extend_from_slice(keys);
+        self.tmux(&args);
+    }
+
+    fn screen(&self) -> String {
+        self.tmux(&["capture-pane", "-p", "-t", "t"])
+    }
+
+    /// Waits until the screen satisfies `ok`; panics with the screen after `secs`.
+    fn wait(&self, what: &str, secs: f64, ok: impl Fn(&str) -> bool) -> String {
+        let deadline = Instant::now() + Duration::from_secs_f64(secs);
+        loop {
+            let screen = self.screen();
+            if ok(&screen) {
+                return screen;
+            }
+            assert!(
+                Instant::now() < deadline,
+                "waited {secs} s for {what}:\n{screen}"
+            );
+            std::thread::sleep(Duration::from_millis(20));
+        }
+    }
+
+    fn wait_for(&self, needle: &str, secs: f64) -> String {
+        self.wait(needle, secs, |s| s.contains(needle))
+    }
+
+    /// The pid of the program the pane's shell runs.
+    fn program_pid(&self) -> u32 {
+        let shell: u32 = self
+            .tmux(&["display", "-p", "-t", "t", "#{pane_pid}"])
+            .trim()
+            .parse()
+            .unwrap();
+        let deadline = Instant::now() + Duration::from_secs(5);
+        loop {
+            if let Some(pid) = child_of(shell) {
+                return pid;
+            }
+            assert!(
+                Instant::now() < deadline,
+                "no child of the pane's shell {shell}"
+            );
+            std::thread::sleep(Duration::from_millis(10));
+        }
+    }
+}
+
+impl Drop for Tmux {
+    fn drop(&mut self) {
+        let _ = Command::new("tmux")
+            .args(["-L", &self.socket, "kill-server"])
+            .status();
+    }
+}
+
+/// The first process whose parent is `parent` (from /proc).
+fn child_of(parent: u32) -> Option<u32> {
+    std::fs::read_dir("/proc")
+        .ok()?
+        .flatten()
+        .find_map(|entry| {
+            let pid: u32 = entry.file_name().to_str()?.parse().ok()?;
+            let stat = std::fs::read_to_string(entry.path().join("stat")).ok()?;
+            // pid (comm) state ppid ...: comm may hold spaces, so read after the last ')'.
+            let ppid: u32 = stat
+                .rsplit_once(')')?
+                .1
+                .split_whitespace()
+                .nth(1)?
+                .parse()
+                .ok()?;
+            (ppid == parent).then_some(pid)
+        })
+}
+
+/// The pane command: the program, then its exit code and whether the terminal is cooked again.
+fn shell_command(args: &str) -> String {
+    format!(
+        "{BIN} {args}; echo EXITED $?; stty -a | tr ' ;' '\\n\\n' | grep -x -e icanon -e -icanon -e echo -e -echo | tr '\\n' ' '; echo; sleep 60"
+    )
+}
+
+/// The touches the screen shows as captured: (role, index from 0, snapshot seq).
+fn shown_touches(screen: &str) -> Vec<(String, usize, u64)> {
+    screen
+        .lines()
+        .filter_map(|line| {
+            let rest = line.split_once("│✓ ")?.1;
+            let mut words = rest.split_whitespace();
+            let role = words.next()?.to_string();
+            let index: usize = words.next()?.strip_prefix('#')?.parse().ok()?;
+            (words.next()? == "seq").then_some(())?;
+            let seq: u64 = words.next()?.parse().ok()?;
+            Some((role, index - 1, seq))
+        })
+        .collect()
+}
+
+/// The touches a journal holds: (role, index, seq).
+fn journaled_touches(path: &Path) -> Vec<(String, usize, u64)> {
+    let contents = journal::read(path).unwrap();
+    let state = SessionState::from_events(&contents.events).unwrap();
+    let mut out = Vec::new();
+    for (r, role) in state.plan().roles.iter().enumerate() {
+        for (i, slot) in state.touches()[r].iter().enumerate() {
+            if let Some(t) = slot {
+                out.push((role.name.clone(), i, t.seq));
+            }
+        }
+    }
+    out
+}
+
+/// Sends `g`, waits for the arm to move and stand still again, and captures.
+fn touch(t: &Tmux, expect: &str) {
+    t.keys(&["g"]);
+    t.wait("the arm moving", 10.0, |s| s.contains("arm: moving"));
+    t.wait_for("arm: STILL", 10.0);
+    t.keys(&["Enter"]);
+    t.wait_for(expect, 10.0);
+}
+
+#[test]
+fn a_complete_circle_datum_session_with_upload() {
+    if !have_tmux() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let started = Instant::now();
+    let t = Tmux::start("e2e", dir.path(), &shell_command(""));
+    t.wait_for("Choose the method", 10.0);
+    eprintln!(
+        "first screen after {:.0} ms (tmux polling, 20 ms steps)",
+        started.elapsed().as_secs_f64() * 1000.0
+    );
+    t.wait_for("[live]", 10.0);
+    t.keys(&["Down", "Down", "Down"]);
+    t.wait_for("▶ circle-datum", 5.0);
+    t.keys(&["Enter"]);
+    t.wait_for("method circle-datum", 5.0);
+    for (role, n) in [
+        ("circle", 1),
+        ("circle", 2),
+        ("circle", 3),
+        ("feature", 1),
+        ("circle", 4),
+    ] {
+        touch(&t, &format!("captured {role} #{n}"));
+    }
+    let screen = t.wait_for("circle-datum from 5 touches", 5.0);
+    for needle in [
+        "FANUC   X,Y,Z,W,P,R",
+        "UR      p[x,y,z,r]",
+        "residuals  rms",
+        "demo check",
+    ] {
+        assert!(screen.contains(needle), "missing {needle}:\n{screen}");
+    }
+    // The demo's result against the simulator's hidden offset, on the part: within the noise
+    // (0.05 mm per axis per touch) as a 30 mm circle amplifies it.
+    let within: f64 = screen
+        .split("every part feature within ")
+        .nth(1)
+        .and_then(|rest| rest.split_whitespace().next())
+        .and_then(|v| v.parse().ok())
+        .expect("the demo check figure");
+    assert!(
+        within < 1.0,
+        "the demo result is {within} mm off the hidden offset:\n{screen}"
+    );
+    // The verify touch.
+    t.wait_for("Verify: touch origin #1", 5.0);
+    touch(&t, "verified on origin #1");
+    // Upload: confirm, write, read back.
+    t.keys(&["u"]);
+    t.wait_for("Upload: confirm", 10.0);
+    t.keys(&["y"]);
+    let screen = t.wait_for("written and verified", 10.0);
+    assert!(
+        screen.contains("uploaded user frame 1: read back OK"),
+        "{screen}"
+    );
+    // Quit: the terminal is itself again.
+    t.keys(&["q"]);
+    let screen = t.wait_for("icanon", 10.0);
+    assert!(screen.contains("EXITED 0"), "{screen}");
+    assert!(!screen.contains("-icanon"), "raw mode left on:\n{screen}");
+    assert!(
+        screen.contains("continue with `teach-station tui --resume"),
+        "{screen}"
+    );
+    // The journal went to sessions/ and replays to the same result.
+    let journal: PathBuf = std::fs::read_dir(dir.path().join("sessions"))
+        .unwrap()
+        .flatten()
+        .map(|e| e.path())
+        .find(|p| p.to_string_lossy().ends_with("-circle-datum.jsonl"))
+        .expect("a journal under sessions/");
+    let out = Command::new(BIN)
+        .arg("replay")
+        .arg(&journal)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{text}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        text.contains("circle 4/3") && text.contains("all equal"),
+        "{text}"
+    );
+    assert!(text.contains("read back OK"), "{text}");
+}
+
+#[test]
+fn sigterm_and_sigint_restore_the_terminal() {
+    if !have_tmux() {
+        return;
+    }
+    for signal in ["TERM", "INT", "HUP"] {
+        let dir = tempfile::tempdir().unwrap();
+        let t = Tmux::start(
+            &format!("sig{signal}"),
+            dir.path(),
+            &shell_command("tui --method three-point"),
+        );
+        t.wait_for("method three-point", 10.0);
+        let pid = t.program_pid();
+        let status = Command::new("kill")
+            .args([&format!("-{signal}"), &pid.to_string()])
+            .status()
+            .unwrap();
+        assert!(status.success());
+        let screen = t.wait_for("icanon", 10.0);
+        assert!(screen.contains("EXITED 0"), "SIG{signal}:\n{screen}");
+        assert!(
+            screen.contains("icanon") && !screen.contains("-icanon") && !screen.contains("-echo"),
+            "SIG{signal} left raw mode on:\n{screen}"
+        );
+    }
+}
+
+#[test]
+fn resizing_redraws_at_the_new_size() {
+    if !have_tmux() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let t = Tmux::start(
+        "resize",
+        dir.path(),
+        &shell_command("tui --method circle-datum"),
+    );
+    t.wait_for("Touch circle #1", 10.0);
+    t.tmux(&["resize-window", "-t", "t", "-x", "60", "-y", "20"]);
+    t.wait_for("needs 80x24", 10.0);
+    t.tmux(&["resize-window", "-t", "t", "-x", "100", "-y", "30"]);
+    let screen = t.wait_for("Touch circle #1", 10.0);
+    assert!(screen.lines().all(|l| l.chars().count() <= 100), "{screen}");
+    t.keys(&["q"]);
+    t.wait_for("EXITED 0", 10.0);
+}
+
+/// kill -9 at random moments of busy sessions, then `--resume`: every touch the screen showed
+/// as captured is in the journal with the same snapshot, the journal reads (a touch in flight
+/// is whole or absent), and the resumed screen shows the journal's touches.
+#[test]
+fn kill_9_at_random_moments_then_resume() {
+    if !have_tmux() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let mut rng = rand::rngs::StdRng::seed_from_u64(0x5E55_1011);
+    let runs = 24;
+    let mut shown_total = 0;
+    let mut torn = 0;
+    for run in 0..runs {
+        let journal = dir.path().join(format!("run-{run}.jsonl"));
+        let j = journal.display();
+        let t = Tmux::start(
+            &format!("kill{run}"),
+            dir.path(),
+            &shell_command(&format!(
+                "tui --method circle-datum --journal {j} --still-hold 0.05"
+            )),
+        );
+        t.wait_for("[live]", 10.0);
+        let pid = t.program_pid();
+        // Busy: go, capture, sometimes throw the selected touch away; kill at a random moment.
+        let kill_at = Instant::now() + Duration::from_millis(rng.random_range(200..2500));
+        while Instant::now() < kill_at {
+            let keys: &[&str] = match rng.random_range(0..10) {
+                0 => &["Tab", "r"],
+                1..=4 => &["g"],
+                _ => &["Enter"],
+            };
+            t.keys(keys);
+            std::thread::sleep(Duration::from_millis(rng.random_range(0..120)));
+        }
+        let shown = shown_touches(&t.screen());
+        let status = Command::new("kill")
+            .args(["-9", &pid.to_string()])
+            .status()
+            .unwrap();
+        assert!(status.success());
+        t.wait_for("EXITED 137", 10.0);
+        drop(t);
+        shown_total += shown.len();
+        // Whole or absent: the journal reads, complete lines only.
+        torn += usize::from(journal::read(&journal).unwrap().torn_tail > 0);
+        let kept = journaled_touches(&journal);
+        for touch in &shown {
+            assert!(
+                kept.contains(touch),
+                "run {run}: {touch:?} was shown as captured but is not in the journal {kept:?}"
+            );
+        }
+        // Resume: the screen shows exactly the journal's touches.
+        let t = Tmux::start(
+            &format!("resume{run}"),
+            dir.path(),
+            &shell_command(&format!("tui --resume {j}")),
+        );
+        let screen = t.wait("the resumed screen, whole", 10.0, |s| {
+            s.contains("[live]") && s.contains("quit")
+        });
+        let mut back = shown_touches(&screen);
+        let mut kept = kept;
+        back.sort();
+        kept.sort();
+        assert_eq!(back, kept, "run {run}: the resumed screen\n{screen}");
+        t.keys(&["q"]);
+        t.wait_for("EXITED 0", 10.0);
+    }
+    eprintln!(
+        "{runs} kills: {shown_total} touches shown as captured, all kept; {torn} torn last lines cut off"
+    );
+    assert!(shown_total > 0, "no run showed a capture");
+}
