@@ -412,3 +412,38 @@ fn kill_9_at_random_moments_then_resume() {
     );
     assert!(shown_total > 0, "no run showed a capture");
 }
+
+/// Whether process `pid` still runs (a zombie has ended).
+fn running(pid: u32) -> bool {
+    std::fs::read_to_string(format!("/proc/{pid}/stat"))
+        .ok()
+        .and_then(|stat| {
+            stat.rsplit_once(')')
+                .map(|(_, rest)| rest.trim_start().to_string())
+        })
+        .is_some_and(|rest| !rest.starts_with('Z'))
+}
+
+#[test]
+fn the_terminal_going_away_ends_the_program() {
+    if !have_tmux() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let t = Tmux::start(
+        "hangup",
+        dir.path(),
+        &shell_command("tui --method three-point"),
+    );
+    t.wait_for("method three-point", 10.0);
+    let pid = t.program_pid();
+    drop(t); // kill-server: the pty hangs up
+    let deadline = Instant::now() + Duration::from_secs(10);
+    while running(pid) {
+        assert!(
+            Instant::now() < deadline,
+            "teach-station {pid} still runs after its terminal went away"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}

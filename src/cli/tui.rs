@@ -71,7 +71,7 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         },
         SystemTime::now(),
     )?;
-    let model = run_loop(app.model, app.feed, app.inbox)?;
+    let model = run_loop(app.model, app.feed, app.inbox, app.sender)?;
     if let Some(session) = &model.session {
         println!(
             "journal {} ({} touches): continue with `teach-station tui --resume {}`",

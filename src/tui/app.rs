@@ -2,7 +2,7 @@
 //! link and feed, the setup, and the session when `--method` or `--resume` gives one.
 
 use std::path::PathBuf;
-use std::sync::mpsc::{self, Receiver};
+use std::sync::mpsc::{self, Receiver, Sender};
 use std::time::{Duration, SystemTime, UNIX_EPOCH};
 
 use super::feed::Feed;
@@ -45,8 +45,10 @@ pub struct App {
     pub model: Model,
     /// The feed thread.
     pub feed: Feed,
-    /// Its answers.
+    /// Its answers (and, through `sender`, the keys).
     pub inbox: Receiver<Msg>,
+    /// The other end of `inbox`, for the key reader.
+    pub sender: Sender<Msg>,
 }
 
 fn cell_changed(path: &str, was: &str, is: &str) -> SessionError {
@@ -132,7 +134,12 @@ pub fn launch(launch: &Launch, now: SystemTime) -> Result<App, SessionError> {
         model = model.with_session(Session::create(&path, start)?);
     }
     let (out, inbox) = mpsc::channel();
-    let feed = Feed::spawn(link, arm, pendant, FEED_PERIOD, out)
+    let feed = Feed::spawn(link, arm, pendant, FEED_PERIOD, out.clone())
         .map_err(|e| SessionError::Link(format!("cannot start the feed thread: {e}")))?;
-    Ok(App { model, feed, inbox })
+    Ok(App {
+        model,
+        feed,
+        inbox,
+        sender: out,
+    })
 }

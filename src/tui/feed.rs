@@ -31,7 +31,10 @@ impl Feed {
         let (effects, inbox) = mpsc::channel();
         let thread = std::thread::Builder::new()
             .name("teach-station feed".into())
-            .spawn(move || run(link, arm, pendant, period, &inbox, &out))?;
+            .spawn(move || {
+                let _said = SayStopped(out.clone());
+                run(link, arm, pendant, period, &inbox, &out);
+            })?;
         Ok(Self {
             effects: Some(effects),
             thread: Some(thread),
@@ -92,6 +95,17 @@ fn run(
             Err(RecvTimeoutError::Timeout) => {}
             Err(RecvTimeoutError::Disconnected) => return,
         }
+    }
+}
+
+/// Tells the UI when the feed thread ends, by return or by panic (its `Drop` runs either way).
+struct SayStopped(Sender<Msg>);
+
+impl Drop for SayStopped {
+    fn drop(&mut self) {
+        let _ = self.0.send(Msg::LinkFault(
+            "the feed thread stopped: restart the station".into(),
+        ));
     }
 }
 

@@ -1,8 +1,12 @@
-//! The event loop: keys from the terminal and answers from the feed go through
-//! [`update`](super::update::update), effects go to the feed, the model is drawn.
+//! The event loop: keys (from an input thread) and the feed's answers arrive on one channel,
+//! go through [`update`](super::update::update); effects go to the feed; the model is drawn.
+//!
+//! Keys are read on a thread of their own: when the terminal goes away, crossterm's reader can
+//! spin inside `poll` without returning, and the loop must still see the hangup (SIGHUP) and
+//! end. The input thread is not joined; it ends with the process.
 
 use std::io;
-use std::sync::mpsc::{Receiver, TryRecvError};
+use std::sync::mpsc::{Receiver, RecvTimeoutError, Sender};
 use std::time::Duration;
 
 use crossterm::event::{self, Event, KeyEventKind};
@@ -13,43 +17,62 @@ use super::terminal::TerminalGuard;
 use super::update::{Msg, update};
 use super::view::view;
 
-/// How long the loop waits for a key before it looks at the feed again.
-const POLL: Duration = Duration::from_millis(20);
+/// How long the loop waits for a message before it looks at the signals again.
+const TICK: Duration = Duration::from_millis(20);
 
-/// Runs the TUI until the operator quits or a signal arrives; answers the final model.
-pub fn run_loop(mut model: Model, mut feed: Feed, inbox: Receiver<Msg>) -> io::Result<Model> {
+/// Reads terminal events and forwards key presses and resizes as messages.
+fn read_input(out: &Sender<Msg>) {
+    loop {
+        let msg = match event::poll(Duration::from_millis(100)).and_then(|ready| {
+            if ready {
+                event::read().map(Some)
+            } else {
+                Ok(None)
+            }
+        }) {
+            Ok(Some(Event::Key(key))) if key.kind != KeyEventKind::Release => Msg::Key(key),
+            Ok(Some(Event::Resize(..))) => Msg::Resize,
+            Ok(_) => continue,
+            Err(err) => Msg::TerminalLost(err.to_string()),
+        };
+        let lost = matches!(msg, Msg::TerminalLost(_));
+        if out.send(msg).is_err() || lost {
+            return;
+        }
+    }
+}
+
+/// Runs the TUI until the operator quits, the terminal goes or a signal arrives; answers the
+/// final model. `inbox` receives the feed's answers; `sender` is its other end, for the keys.
+pub fn run_loop(
+    mut model: Model,
+    mut feed: Feed,
+    inbox: Receiver<Msg>,
+    sender: Sender<Msg>,
+) -> io::Result<Model> {
     let mut guard = TerminalGuard::enter()?;
-    guard.terminal().clear()?;
+    std::thread::Builder::new()
+        .name("teach-station keys".into())
+        .spawn(move || read_input(&sender))?;
     let mut dirty = true;
-    let mut feed_alive = true;
     while !model.quit {
         if dirty {
             guard.terminal().draw(|frame| view(&model, frame))?;
             dirty = false;
         }
         let mut effects = Vec::new();
-        if event::poll(POLL)? {
-            match event::read()? {
-                Event::Key(key) if key.kind != KeyEventKind::Release => {
-                    effects.extend(update(&mut model, Msg::Key(key)));
-                    dirty = true;
+        match inbox.recv_timeout(TICK) {
+            Ok(msg) => {
+                effects.extend(update(&mut model, msg));
+                while let Ok(more) = inbox.try_recv() {
+                    effects.extend(update(&mut model, more));
                 }
-                Event::Resize(..) => dirty = true,
-                _ => {}
+                dirty = true;
             }
-        }
-        while feed_alive {
-            match inbox.try_recv() {
-                Ok(msg) => {
-                    effects.extend(update(&mut model, msg));
-                    dirty = true;
-                }
-                Err(TryRecvError::Empty) => break,
-                Err(TryRecvError::Disconnected) => {
-                    feed_alive = false;
-                    model.link = LinkStatus::Fault("the feed thread stopped".into());
-                    dirty = true;
-                }
+            Err(RecvTimeoutError::Timeout) => {}
+            Err(RecvTimeoutError::Disconnected) => {
+                model.link = LinkStatus::Fault("the feed thread stopped".into());
+                model.quit = true;
             }
         }
         if guard.stop_requested() {

@@ -10,7 +10,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use crossterm::execute;
 use crossterm::terminal::{
-    EnterAlternateScreen, LeaveAlternateScreen, disable_raw_mode, enable_raw_mode,
+    Clear, ClearType, EnterAlternateScreen, LeaveAlternateScreen, disable_raw_mode, enable_raw_mode,
 };
 use ratatui::Terminal;
 use ratatui::backend::CrosstermBackend;
@@ -59,7 +59,9 @@ impl TerminalGuard {
             }
         };
         let guard = Self { terminal, stop };
-        execute!(stdout(), EnterAlternateScreen)?;
+        // A blank alternate screen (without asking the terminal where its cursor is, which a
+        // terminal that does not answer would make wait).
+        execute!(stdout(), EnterAlternateScreen, Clear(ClearType::All))?;
         Ok(guard)
     }
 

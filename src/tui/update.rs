@@ -29,6 +29,10 @@ pub enum Msg {
     Written(Result<(), String>),
     /// The frame read back after writing, with the link's tolerance (or why not).
     ReadBack(Result<(Isometry3<f64>, FrameTolerance), String>),
+    /// The terminal was resized (the next frame is drawn at the new size).
+    Resize,
+    /// The terminal can no longer be read: the program ends.
+    TerminalLost(String),
     /// A signal asked the program to end.
     Terminate,
 }
@@ -87,6 +91,12 @@ pub fn update(model: &mut Model, msg: Msg) -> Vec<Effect> {
         }
         Msg::ReadBack(answer) => {
             on_read_back(model, answer);
+            Vec::new()
+        }
+        Msg::Resize => Vec::new(),
+        Msg::TerminalLost(text) => {
+            say(model, Level::Error, format!("the terminal is gone: {text}"));
+            model.quit = true;
             Vec::new()
         }
         Msg::Terminate => {
