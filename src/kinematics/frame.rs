@@ -5,7 +5,9 @@
 //! Each fixed part is classified once at load ([`Fixed`]) and each joint axis too ([`Axis`]),
 //! so an evaluation only does the joints' own rotations, on the columns they touch.
 
-use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{
+    Isometry3, Matrix3, Quaternion, Rotation3, Translation3, Unit, UnitQuaternion, Vector3,
+};
 
 /// A rigid transform `a_T_b`: `x_a = rotation · x_b + translation`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -34,11 +36,11 @@ impl Frame {
     }
 
     /// The same transform as an isometry.
+    #[inline]
     pub fn to_isometry(self) -> Isometry3<f64> {
-        let rotation = Rotation3::from_matrix_unchecked(self.rotation);
         Isometry3::from_parts(
             Translation3::from(self.translation),
-            UnitQuaternion::from_rotation_matrix(&rotation),
+            unit_quaternion(&self.rotation),
         )
     }
 
@@ -49,6 +51,53 @@ impl Frame {
             translation: self.translation + self.rotation * other.translation,
         }
     }
+}
+
+/// The unit quaternion of a rotation matrix (Shepperd's method: from the largest of the trace
+/// and the diagonal, one square root and one reciprocal).
+#[inline]
+fn unit_quaternion(m: &Matrix3<f64>) -> UnitQuaternion<f64> {
+    let (m00, m11, m22) = (m[(0, 0)], m[(1, 1)], m[(2, 2)]);
+    let trace = m00 + m11 + m22;
+    // s = 4·|largest component|; the others follow from the off-diagonal sums and differences.
+    let q = if trace > 0.0 {
+        let s = (trace + 1.0).sqrt() * 2.0;
+        let k = 1.0 / s;
+        Quaternion::new(
+            0.25 * s,
+            (m[(2, 1)] - m[(1, 2)]) * k,
+            (m[(0, 2)] - m[(2, 0)]) * k,
+            (m[(1, 0)] - m[(0, 1)]) * k,
+        )
+    } else if m00 > m11 && m00 > m22 {
+        let s = (1.0 + m00 - m11 - m22).sqrt() * 2.0;
+        let k = 1.0 / s;
+        Quaternion::new(
+            (m[(2, 1)] - m[(1, 2)]) * k,
+            0.25 * s,
+            (m[(0, 1)] + m[(1, 0)]) * k,
+            (m[(0, 2)] + m[(2, 0)]) * k,
+        )
+    } else if m11 > m22 {
+        let s = (1.0 + m11 - m00 - m22).sqrt() * 2.0;
+        let k = 1.0 / s;
+        Quaternion::new(
+            (m[(0, 2)] - m[(2, 0)]) * k,
+            (m[(0, 1)] + m[(1, 0)]) * k,
+            0.25 * s,
+            (m[(1, 2)] + m[(2, 1)]) * k,
+        )
+    } else {
+        let s = (1.0 + m22 - m00 - m11).sqrt() * 2.0;
+        let k = 1.0 / s;
+        Quaternion::new(
+            (m[(1, 0)] - m[(0, 1)]) * k,
+            (m[(0, 2)] + m[(2, 0)]) * k,
+            (m[(1, 2)] + m[(2, 1)]) * k,
+            0.25 * s,
+        )
+    };
+    UnitQuaternion::new_unchecked(q)
 }
 
 /// A fixed transform between two joints, classified so that the common cases cost less.
@@ -207,6 +256,25 @@ mod tests {
             Axis::classify(Unit::new_normalize(Vector3::new(0.0, 1.0, 1.0))),
             Axis::General(_)
         ));
+    }
+
+    /// Against nalgebra's conversion, in every branch (trace positive, each diagonal largest).
+    #[test]
+    fn quaternion_of_a_matrix() {
+        for (axis, angle) in [
+            (Vector3::new(0.3, -0.2, 0.9), 0.7),
+            (Vector3::x(), 3.0),
+            (Vector3::y(), 3.1),
+            (Vector3::z(), -3.1),
+            (Vector3::new(1.0, 1.0, 1.0), std::f64::consts::PI),
+            (Vector3::new(0.0, 0.0, 1.0), 0.0),
+        ] {
+            let r = Rotation3::from_axis_angle(&Unit::new_normalize(axis), angle);
+            let ours = unit_quaternion(r.matrix());
+            let theirs = UnitQuaternion::from_rotation_matrix(&r);
+            assert!(ours.angle_to(&theirs) < 1e-15, "{axis:?} {angle}");
+            assert!((ours.norm() - 1.0).abs() < 1e-15);
+        }
     }
 
     #[test]
