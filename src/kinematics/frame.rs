@@ -5,9 +5,7 @@
 //! Each fixed part is classified once at load ([`Fixed`]) and each joint axis too ([`Axis`]),
 //! so an evaluation only does the joints' own rotations, on the columns they touch.
 
-use nalgebra::{
-    Isometry3, Matrix3, Quaternion, Rotation3, Translation3, Unit, UnitQuaternion, Vector3,
-};
+use nalgebra::{Isometry3, Matrix3, Quaternion, Translation3, Unit, UnitQuaternion, Vector3};
 
 /// A rigid transform `a_T_b`: `x_a = rotation · x_b + translation`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -219,6 +217,7 @@ impl Axis {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::Rotation3;
 
     fn close(a: &Matrix3<f64>, b: &Matrix3<f64>) -> bool {
         (a - b).abs().max() < 1e-15
