@@ -4,10 +4,12 @@
 use nalgebra::{Rotation3, Unit, Vector3};
 use urdf_rs::JointType;
 
+use super::axis::Axis;
 use super::error::ModelError;
-use super::frame::{Axis, Fixed, Frame};
+use super::frame::{Fixed, Frame};
 use super::limits::{JointKind, JointLimit};
-use super::robot::{ChainSpec, Driven, Robot, Step};
+use super::robot::{ChainSpec, Robot};
+use super::step::{Driven, Step};
 use super::tree::Tree;
 
 /// Millimetres per metre: URDF lengths are metres.

@@ -7,7 +7,8 @@ use nalgebra::Isometry3;
 use super::error::KinematicsError;
 use super::frame::Frame;
 use super::limits::JointLimit;
-use super::robot::{Robot, Step};
+use super::robot::Robot;
+use super::step::Step;
 
 impl Robot {
     /// Checks a joint vector (rad and mm): its length, that every value is finite and inside

@@ -13,6 +13,7 @@
 //! and [`Robot::joints_to_degrees`] at the boundary). Poses are `Isometry3<f64>`, `a_T_b`
 //! mapping b coordinates into a. This module depends on nalgebra and urdf-rs only.
 
+mod axis;
 mod build;
 mod error;
 mod forward;
@@ -24,6 +25,7 @@ mod names;
 mod parse;
 mod rng;
 mod robot;
+mod step;
 mod tree;
 mod trig;
 mod units;
