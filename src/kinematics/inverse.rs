@@ -194,6 +194,10 @@ impl Robot {
                     improved = true;
                     break;
                 }
+                if polished > 0 {
+                    // Polishing: one try, no search for a damping that helps at rounding level.
+                    break;
+                }
                 lambda *= 10.0;
             }
             if !improved {
