@@ -56,7 +56,8 @@ struct Attempt {
 
 impl Robot {
     /// A joint vector (rad and mm) that places the TCP (`flange_T_tcp` on the flange) at
-    /// `base_T_tcp` in the base frame, inside the joint limits.
+    /// `base_T_tcp` in the base frame, inside the joint limits (mimic joints inside theirs).
+    /// Once within the tolerances, up to two more steps take the error down to rounding.
     ///
     /// The first attempt starts at `seed_q` (clamped into the limits), so the answer is the
     /// solution near it when there is one; if it fails, up to `options.restarts` attempts
