@@ -1,11 +1,11 @@
 //! The fast form of a rigid transform that forward kinematics works in: a rotation matrix and
-//! a translation (mm), with the joint motions about and along classified axes.
+//! a translation (mm), and the fixed transforms between joints, classified.
 //!
 //! A chain is evaluated as `fixed · joint(q₁) · fixed · joint(q₂) · … · fixed`, from the base.
-//! Each fixed part is classified once at load ([`Fixed`]) and each joint axis too ([`Axis`]),
-//! so an evaluation only does the joints' own rotations, on the columns they touch.
+//! Each fixed part is classified once at load ([`Fixed`]) and each joint axis too
+//! ([`super::axis::Axis`]), so an evaluation only does the joints' own rotations.
 
-use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix3, Quaternion, Translation3, UnitQuaternion, Vector3};
 
 /// A rigid transform `a_T_b`: `x_a = rotation · x_b + translation`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -34,11 +34,11 @@ impl Frame {
     }
 
     /// The same transform as an isometry.
+    #[inline]
     pub fn to_isometry(self) -> Isometry3<f64> {
-        let rotation = Rotation3::from_matrix_unchecked(self.rotation);
         Isometry3::from_parts(
             Translation3::from(self.translation),
-            UnitQuaternion::from_rotation_matrix(&rotation),
+            unit_quaternion(&self.rotation),
         )
     }
 
@@ -49,6 +49,53 @@ impl Frame {
             translation: self.translation + self.rotation * other.translation,
         }
     }
+}
+
+/// The unit quaternion of a rotation matrix (Shepperd's method: from the largest of the trace
+/// and the diagonal, one square root and one reciprocal).
+#[inline]
+fn unit_quaternion(m: &Matrix3<f64>) -> UnitQuaternion<f64> {
+    let (m00, m11, m22) = (m[(0, 0)], m[(1, 1)], m[(2, 2)]);
+    let trace = m00 + m11 + m22;
+    // s = 4·|largest component|; the others follow from the off-diagonal sums and differences.
+    let q = if trace > 0.0 {
+        let s = (trace + 1.0).sqrt() * 2.0;
+        let k = 1.0 / s;
+        Quaternion::new(
+            0.25 * s,
+            (m[(2, 1)] - m[(1, 2)]) * k,
+            (m[(0, 2)] - m[(2, 0)]) * k,
+            (m[(1, 0)] - m[(0, 1)]) * k,
+        )
+    } else if m00 > m11 && m00 > m22 {
+        let s = (1.0 + m00 - m11 - m22).sqrt() * 2.0;
+        let k = 1.0 / s;
+        Quaternion::new(
+            (m[(2, 1)] - m[(1, 2)]) * k,
+            0.25 * s,
+            (m[(0, 1)] + m[(1, 0)]) * k,
+            (m[(0, 2)] + m[(2, 0)]) * k,
+        )
+    } else if m11 > m22 {
+        let s = (1.0 + m11 - m00 - m22).sqrt() * 2.0;
+        let k = 1.0 / s;
+        Quaternion::new(
+            (m[(0, 2)] - m[(2, 0)]) * k,
+            (m[(0, 1)] + m[(1, 0)]) * k,
+            0.25 * s,
+            (m[(1, 2)] + m[(2, 1)]) * k,
+        )
+    } else {
+        let s = (1.0 + m22 - m00 - m11).sqrt() * 2.0;
+        let k = 1.0 / s;
+        Quaternion::new(
+            (m[(1, 0)] - m[(0, 1)]) * k,
+            (m[(0, 2)] + m[(2, 0)]) * k,
+            (m[(1, 2)] + m[(2, 1)]) * k,
+            0.25 * s,
+        )
+    };
+    UnitQuaternion::new_unchecked(q)
 }
 
 /// A fixed transform between two joints, classified so that the common cases cost less.
@@ -84,129 +131,28 @@ impl Fixed {
     }
 }
 
-/// A joint axis in its joint frame, with fast paths for the coordinate axes.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) enum Axis {
-    /// `±X` (`negative` flips the sense).
-    X { negative: bool },
-    /// `±Y`.
-    Y { negative: bool },
-    /// `±Z`.
-    Z { negative: bool },
-    /// Any other unit vector.
-    General(Unit<Vector3<f64>>),
-}
-
-impl Axis {
-    /// Classifies a unit axis.
-    pub fn classify(axis: Unit<Vector3<f64>>) -> Self {
-        let v = axis.into_inner();
-        let along = |i: usize| (0..3).all(|k| k == i || v[k] == 0.0) && v[i].abs() == 1.0;
-        match (0..3).find(|&i| along(i)) {
-            Some(0) => Axis::X {
-                negative: v[0] < 0.0,
-            },
-            Some(1) => Axis::Y {
-                negative: v[1] < 0.0,
-            },
-            Some(_) => Axis::Z {
-                negative: v[2] < 0.0,
-            },
-            None => Axis::General(axis),
-        }
-    }
-
-    /// The axis as a unit vector.
-    pub fn vector(&self) -> Vector3<f64> {
-        let signed = |negative: &bool, v: Vector3<f64>| if *negative { -v } else { v };
-        match self {
-            Axis::X { negative } => signed(negative, Vector3::x()),
-            Axis::Y { negative } => signed(negative, Vector3::y()),
-            Axis::Z { negative } => signed(negative, Vector3::z()),
-            Axis::General(a) => a.into_inner(),
-        }
-    }
-
-    /// `frame = frame · Rot(axis, angle)` given `(sin, cos)` of the angle: only the two
-    /// columns that move are touched.
-    #[inline(always)]
-    pub fn rotate(&self, frame: &mut Frame, (s, c): (f64, f64)) {
-        let r = &mut frame.rotation;
-        // Rot about +i turns column j toward column k, (i, j, k) cyclic; a negative axis flips s.
-        let mut turn = |j: usize, k: usize, s: f64| {
-            let (cj, ck) = (r.column(j).into_owned(), r.column(k).into_owned());
-            r.set_column(j, &(cj * c + ck * s));
-            r.set_column(k, &(ck * c - cj * s));
-        };
-        let sign = |negative: &bool| if *negative { -s } else { s };
-        match self {
-            Axis::X { negative } => turn(1, 2, sign(negative)),
-            Axis::Y { negative } => turn(2, 0, sign(negative)),
-            Axis::Z { negative } => turn(0, 1, sign(negative)),
-            Axis::General(a) => {
-                // Rodrigues: c·I + s·[a]× + (1 − c)·a·aᵀ
-                let a = a.into_inner();
-                let rodrigues =
-                    Matrix3::identity() * c + a.cross_matrix() * s + a * a.transpose() * (1.0 - c);
-                *r *= rodrigues;
-            }
-        }
-    }
-
-    /// `frame = frame · Trans(axis · distance)`.
-    #[inline(always)]
-    pub fn translate(&self, frame: &mut Frame, distance: f64) {
-        let r = &frame.rotation;
-        let signed = |negative: &bool| if *negative { -distance } else { distance };
-        frame.translation += match self {
-            Axis::X { negative } => r.column(0) * signed(negative),
-            Axis::Y { negative } => r.column(1) * signed(negative),
-            Axis::Z { negative } => r.column(2) * signed(negative),
-            Axis::General(a) => r * (a.into_inner() * distance),
-        };
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::{Rotation3, Unit};
 
-    fn close(a: &Matrix3<f64>, b: &Matrix3<f64>) -> bool {
-        (a - b).abs().max() < 1e-15
-    }
-
+    /// Against nalgebra's conversion, in every branch (trace positive, each diagonal largest).
     #[test]
-    fn fast_rotations_match_rodrigues() {
-        let start = Frame {
-            rotation: Rotation3::from_euler_angles(0.3, -1.1, 2.0).into_inner(),
-            translation: Vector3::new(1.0, 2.0, 3.0),
-        };
-        for v in [
-            Vector3::x(),
-            Vector3::y(),
-            Vector3::z(),
-            -Vector3::x(),
-            -Vector3::y(),
-            -Vector3::z(),
+    fn quaternion_of_a_matrix() {
+        for (axis, angle) in [
+            (Vector3::new(0.3, -0.2, 0.9), 0.7),
+            (Vector3::x(), 3.0),
+            (Vector3::y(), 3.1),
+            (Vector3::z(), -3.1),
+            (Vector3::new(1.0, 1.0, 1.0), std::f64::consts::PI),
+            (Vector3::new(0.0, 0.0, 1.0), 0.0),
         ] {
-            let axis = Axis::classify(Unit::new_normalize(v));
-            assert!(!matches!(axis, Axis::General(_)), "{v:?} not classified");
-            assert_eq!(axis.vector(), v);
-            let mut f = start;
-            axis.rotate(&mut f, 0.7f64.sin_cos());
-            let expected = start.rotation
-                * Rotation3::from_axis_angle(&Unit::new_normalize(v), 0.7).into_inner();
-            assert!(close(&f.rotation, &expected), "{v:?}");
-            let mut g = start;
-            axis.translate(&mut g, 5.0);
-            assert!(
-                (g.translation - (start.translation + start.rotation * v * 5.0)).norm() < 1e-14
-            );
+            let r = Rotation3::from_axis_angle(&Unit::new_normalize(axis), angle);
+            let ours = unit_quaternion(r.matrix());
+            let theirs = UnitQuaternion::from_rotation_matrix(&r);
+            assert!(ours.angle_to(&theirs) < 1e-15, "{axis:?} {angle}");
+            assert!((ours.norm() - 1.0).abs() < 1e-15);
         }
-        assert!(matches!(
-            Axis::classify(Unit::new_normalize(Vector3::new(0.0, 1.0, 1.0))),
-            Axis::General(_)
-        ));
     }
 
     #[test]
