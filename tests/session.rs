@@ -367,3 +367,96 @@ fn one_stand_gives_one_touch() {
     op.touch(&mut session);
     assert_eq!(session.state().total_touches(), 2);
 }
+
+const BIN: &str = env!("CARGO_BIN_EXE_teach-station");
+
+fn run(args: &[&str]) -> (bool, String, String) {
+    let out = std::process::Command::new(BIN).args(args).output().unwrap();
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn demo_runs_every_recorded_session_through_upload_and_replays_it() {
+    let dir = tempfile::tempdir().unwrap();
+    for method in teach_station::session::setup::METHODS {
+        let journal = dir.path().join(format!("{method}.jsonl"));
+        let j = journal.to_str().unwrap();
+        let (ok, out, err) = run(&["demo", "--method", method, "--journal", j]);
+        assert!(ok, "{method}: {out}{err}");
+        assert!(
+            out.contains(&format!("session   {method} on cell plc-modbus-f32")),
+            "{out}"
+        );
+        if method == "tcp" {
+            assert!(out.contains("tool flange_T_tcp"), "{out}");
+        } else {
+            assert!(out.contains("read back OK"), "{method}: {out}");
+            let within: f64 = out
+                .split("every feature of the part within ")
+                .nth(1)
+                .and_then(|r| r.split_whitespace().next())
+                .and_then(|v| v.parse().ok())
+                .unwrap_or_else(|| panic!("{method}: no demo check in\n{out}"));
+            // Touch noise 0.05 mm per axis, as each method's geometry amplifies it.
+            assert!(
+                within < 0.5,
+                "{method}: {within} mm off the hidden offset\n{out}"
+            );
+        }
+        let (ok, out, err) = run(&["replay", j]);
+        assert!(ok && out.contains("all equal"), "{method}: {out}{err}");
+        let (ok, out, _) = run(&["replay", "--json", j]);
+        assert!(ok);
+        let printed: serde_json::Value = serde_json::from_str(&out).unwrap();
+        let journaled = teach_station::session::journal::read(&journal)
+            .unwrap()
+            .events
+            .into_iter()
+            .rev()
+            .find_map(|e| match e {
+                Event::Result(r) => Some(r.solution),
+                _ => None,
+            })
+            .unwrap();
+        assert_eq!(
+            printed, journaled,
+            "{method}: replay --json is not the journaled result"
+        );
+    }
+}
+
+#[test]
+fn bad_input_on_the_command_line_is_one_clear_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("missing.jsonl");
+    let (ok, _, err) = run(&["replay", missing.to_str().unwrap()]);
+    assert!(
+        !ok && err.contains("missing.jsonl") && err.contains("cannot read"),
+        "{err}"
+    );
+    assert_eq!(err.lines().count(), 1, "{err}");
+
+    let corrupt = dir.path().join("corrupt.jsonl");
+    std::fs::write(&corrupt, "{\"event\":\"start\"}\n").unwrap();
+    let (ok, _, err) = run(&["replay", corrupt.to_str().unwrap()]);
+    assert!(!ok && err.contains("line 1"), "{err}");
+
+    let (ok, _, err) = run(&[
+        "demo",
+        "--method",
+        "five-point",
+        "--journal",
+        dir.path().join("x.jsonl").to_str().unwrap(),
+    ]);
+    assert!(!ok && err.contains("five-point"), "{err}");
+
+    let (ok, _, err) = run(&["tui", "--resume", missing.to_str().unwrap()]);
+    assert!(!ok && err.contains("missing.jsonl"), "{err}");
+
+    let (ok, _, err) = run(&["tui", "--still-hold=-1"]);
+    assert!(!ok && err.contains("--still-hold"), "{err}");
+}

@@ -167,12 +167,13 @@ fn every_size_draws_and_small_ones_say_so() {
     ] {
         let text = screen(&model, w, h);
         if w < 80 || h < 24 {
-            assert!(text.contains("teach") || w < 30, "{w}x{h}:\n{text}");
-        } else {
             assert!(
-                text.contains("Touch three-point") || text.contains("Touch origin"),
-                "{w}x{h}:\n{text}"
+                !text.contains("Touch origin"),
+                "{w}x{h} drew panels:\n{text}"
             );
+        } else {
+            assert!(text.contains("Touch origin #1"), "{w}x{h}:\n{text}");
+            assert!(text.contains("quit"), "{w}x{h}: no keys:\n{text}");
         }
     }
     let text = screen(&model, 60, 20);

@@ -80,7 +80,11 @@ pub fn setup_of(cell: &Cell, frame_number: u32, stillness: Stillness) -> Setup {
     Setup {
         cell: CellRef {
             name: cell.file.name.clone(),
-            path: cell.path.display().to_string(),
+            // Absolute, so that `--resume` finds the cell from any directory.
+            path: std::fs::canonicalize(&cell.path)
+                .unwrap_or_else(|_| cell.path.clone())
+                .display()
+                .to_string(),
             hash: cell.hash.clone(),
         },
         stillness,

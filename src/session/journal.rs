@@ -96,8 +96,12 @@ fn sync_parent(path: &Path) -> Result<(), JournalError> {
 impl Journal {
     /// Creates a new journal at `path` (and its directories) and writes `start` as its first line.
     pub fn create(path: &Path, start: &Event) -> Result<Self, JournalError> {
-        if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty())
+            && !parent.is_dir()
+        {
             std::fs::create_dir_all(parent).map_err(io_error(path, "create its directory"))?;
+            // The new directory's own entry must survive a crash too.
+            sync_parent(parent)?;
         }
         let file = OpenOptions::new()
             .append(true)
