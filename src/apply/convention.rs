@@ -1,0 +1,158 @@
+//! The numbers of one pose in each vendor's convention, corrected and written back.
+
+use nalgebra::{Isometry3, Point3};
+
+use super::SyntaxError;
+use super::number::Quantity;
+use super::representation::{nearest_quaternion, nearest_rotation_vector, nearest_zyx};
+use super::splice::{Field, Splice};
+use crate::pose;
+
+/// How the numbers of one pose are written: their order, units and rotation convention.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Convention {
+    /// A point `x, y, z` (mm): only the position is moved.
+    Point,
+    /// FANUC `X, Y, Z, W, P, R` (mm, deg; `R = Rz(R)·Ry(P)·Rx(W)`); also CSV and JSON.
+    Fanuc,
+    /// KUKA `X, Y, Z, A, B, C` (mm, deg; `R = Rz(A)·Ry(B)·Rx(C)`).
+    Kuka,
+    /// ABB `x, y, z, q1, q2, q3, q4` (mm; `q1 = w`).
+    Abb,
+    /// UR `x, y, z, rx, ry, rz` (m; rotation vector in rad).
+    Ur,
+}
+
+use Quantity::{Degree as Deg, Metre, Millimetre as Mm, Quaternion as Quat, Radian};
+
+impl Convention {
+    /// What each number of a pose measures, in order.
+    pub fn quantities(self) -> &'static [Quantity] {
+        match self {
+            Convention::Point => &[Mm, Mm, Mm],
+            Convention::Fanuc | Convention::Kuka => &[Mm, Mm, Mm, Deg, Deg, Deg],
+            Convention::Abb => &[Mm, Mm, Mm, Quat, Quat, Quat, Quat],
+            Convention::Ur => &[Metre, Metre, Metre, Radian, Radian, Radian],
+        }
+    }
+
+    /// How many numbers a pose has.
+    pub fn len(self) -> usize {
+        self.quantities().len()
+    }
+
+    /// The numbers of `delta * pose` for the pose written as `v` (this convention's order),
+    /// the orientation in the form nearest to `v`'s. Only the first `len()` values are used.
+    pub fn corrected(self, v: &[f64], delta: &Isometry3<f64>) -> Result<[f64; 7], String> {
+        let mut out = [0.0; 7];
+        match self {
+            Convention::Point => {
+                let p = delta * Point3::new(v[0], v[1], v[2]);
+                out[..3].copy_from_slice(&[p.x, p.y, p.z]);
+            }
+            Convention::Fanuc => {
+                let moved = delta * pose::from_fanuc([v[0], v[1], v[2], v[3], v[4], v[5]]);
+                let [w, p, r] =
+                    nearest_zyx(&moved.rotation.to_rotation_matrix(), [v[3], v[4], v[5]]);
+                let t = moved.translation.vector;
+                out[..6].copy_from_slice(&[t.x, t.y, t.z, w, p, r]);
+            }
+            Convention::Kuka => {
+                let moved = delta * pose::from_kuka([v[0], v[1], v[2], v[3], v[4], v[5]]);
+                let [c, b, a] =
+                    nearest_zyx(&moved.rotation.to_rotation_matrix(), [v[5], v[4], v[3]]);
+                let t = moved.translation.vector;
+                out[..6].copy_from_slice(&[t.x, t.y, t.z, a, b, c]);
+            }
+            Convention::Abb => {
+                let given = [v[0], v[1], v[2], v[3], v[4], v[5], v[6]];
+                let pose = pose::from_abb(given, "robtarget").map_err(|e| e.to_string())?;
+                let a = pose::to_abb(&(delta * pose));
+                let q = nearest_quaternion([a[3], a[4], a[5], a[6]], [v[3], v[4], v[5], v[6]]);
+                out.copy_from_slice(&[a[0], a[1], a[2], q[0], q[1], q[2], q[3]]);
+            }
+            Convention::Ur => {
+                let moved = delta * pose::from_ur([v[0], v[1], v[2], v[3], v[4], v[5]]);
+                let u = pose::to_ur(&moved);
+                let r = nearest_rotation_vector([u[3], u[4], u[5]], [v[3], v[4], v[5]]);
+                out[..6].copy_from_slice(&[u[0], u[1], u[2], r[0], r[1], r[2]]);
+            }
+        }
+        Ok(out)
+    }
+
+    /// Corrects the pose whose numbers are `fields` (this convention's order, anywhere in the
+    /// text) and writes the new numbers in place.
+    pub fn correct(
+        self,
+        fields: &[Field],
+        delta: &Isometry3<f64>,
+        splice: &mut Splice<'_>,
+    ) -> Result<(), SyntaxError> {
+        let n = self.len();
+        debug_assert_eq!(fields.len(), n);
+        let mut values = [0.0; 7];
+        for (value, field) in values.iter_mut().zip(fields) {
+            *value = field.number.value;
+        }
+        let new = self
+            .corrected(&values[..n], delta)
+            .map_err(|message| SyntaxError::at(splice.src(), fields[0].span.start, message))?;
+        let mut order = [0, 1, 2, 3, 4, 5, 6];
+        let order = &mut order[..n];
+        order.sort_unstable_by_key(|&i| fields[i].span.start);
+        let quantities = self.quantities();
+        for &i in order.iter() {
+            splice.replace(&fields[i], new[i], quantities[i]);
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Each convention against the product computed independently on 4x4 matrices.
+    #[test]
+    fn every_convention_moves_the_pose_by_delta() {
+        let delta = pose::from_fanuc([12.0, -7.5, 3.25, 1.5, -2.0, 4.0]);
+        let d = delta.to_homogeneous();
+        let fanuc = [800.0, -200.0, 450.0, 170.0, -10.0, 30.0];
+        let expected = d * pose::from_fanuc(fanuc).to_homogeneous();
+        let got = Convention::Fanuc.corrected(&fanuc, &delta).unwrap();
+        let got_pose = pose::from_fanuc([got[0], got[1], got[2], got[3], got[4], got[5]]);
+        assert!((got_pose.to_homogeneous() - expected).abs().max() < 1e-9);
+
+        let kuka = [800.0, -200.0, 450.0, 30.0, -10.0, 170.0];
+        let got = Convention::Kuka.corrected(&kuka, &delta).unwrap();
+        let got_pose = pose::from_kuka([got[0], got[1], got[2], got[3], got[4], got[5]]);
+        assert!((got_pose.to_homogeneous() - expected).abs().max() < 1e-9);
+
+        let abb = pose::to_abb(&pose::from_fanuc(fanuc));
+        let got = Convention::Abb.corrected(&abb, &delta).unwrap();
+        let got_pose = pose::from_abb(got, "t").unwrap();
+        assert!((got_pose.to_homogeneous() - expected).abs().max() < 1e-9);
+
+        let ur = pose::to_ur(&pose::from_fanuc(fanuc));
+        let got = Convention::Ur.corrected(&ur, &delta).unwrap();
+        let got_pose = pose::from_ur([got[0], got[1], got[2], got[3], got[4], got[5]]);
+        assert!((got_pose.to_homogeneous() - expected).abs().max() < 1e-9);
+
+        let got = Convention::Point.corrected(&fanuc[..3], &delta).unwrap();
+        let p = d * nalgebra::Vector4::new(800.0, -200.0, 450.0, 1.0);
+        assert!(
+            (got[0] - p.x).abs() < 1e-9
+                && (got[1] - p.y).abs() < 1e-9
+                && (got[2] - p.z).abs() < 1e-9
+        );
+    }
+
+    #[test]
+    fn a_zero_quaternion_is_an_error() {
+        let err = Convention::Abb
+            .corrected(&[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], &Isometry3::identity())
+            .unwrap_err();
+        assert!(err.contains("zero length"), "{err}");
+    }
+}

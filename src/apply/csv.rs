@@ -1,0 +1,309 @@
+//! CSV paths: a header naming the columns, then one pose per row.
+//!
+//! The header is the first line that is neither blank nor a `#` comment. Its columns `x`,
+//! `y`, `z` (any case, quoted or not) hold the position in mm; with `w`, `p`, `r` as well,
+//! rows are full poses in FANUC angles (deg, `R = Rz(r)·Ry(p)·Rx(w)`), else points, of which
+//! only the position moves. Every other column, blank and `#` comment lines, quoting and line
+//! ends are copied as they are. The separator is the header's most frequent of `,` `;` tab.
+//!
+//! Rows are read in place, one pass over the bytes, without allocating per row.
+
+use memchr::memchr;
+
+use super::convention::Convention;
+use super::number::{NumberStyle, parse_number};
+use super::splice::{Field, Splice};
+use super::{Applied, Correction, SyntaxError};
+
+/// The pose columns, in convention order.
+const POSE_COLUMNS: [&str; 6] = ["x", "y", "z", "w", "p", "r"];
+
+/// A line of the input: its content (without the line end) and where the next one starts.
+fn line_at(src: &[u8], start: usize) -> (usize, usize) {
+    let end = memchr(b'\n', &src[start..]).map_or(src.len(), |i| start + i);
+    let content_end = if end > start && src[end - 1] == b'\r' {
+        end - 1
+    } else {
+        end
+    };
+    (content_end, (end + 1).min(src.len().max(end)))
+}
+
+/// Whether a line is to be copied as it is: blank or a `#` comment.
+fn is_passive(line: &[u8]) -> bool {
+    let t = line.trim_ascii_start();
+    t.is_empty() || t[0] == b'#'
+}
+
+/// The end of the field starting at `start` (the separator or the line end) in `line_end`.
+fn field_end(src: &[u8], start: usize, line_end: usize, sep: u8) -> Result<usize, SyntaxError> {
+    let mut i = start;
+    while i < line_end && (src[i] == b' ' || src[i] == b'\t') && src[i] != sep {
+        i += 1;
+    }
+    if i < line_end && src[i] == b'"' {
+        i += 1;
+        loop {
+            match memchr(b'"', &src[i..line_end]) {
+                None => {
+                    return Err(SyntaxError::at(
+                        src,
+                        start,
+                        "this quoted field is never closed",
+                    ));
+                }
+                Some(q) if src.get(i + q + 1) == Some(&b'"') && i + q + 1 < line_end => i += q + 2,
+                Some(q) => {
+                    i += q + 1;
+                    break;
+                }
+            }
+        }
+    }
+    Ok(memchr(sep, &src[i..line_end]).map_or(line_end, |j| i + j))
+}
+
+/// The field's text without blanks and quotes around it.
+fn field_text(src: &[u8], mut start: usize, mut end: usize) -> (usize, usize) {
+    while start < end && matches!(src[start], b' ' | b'\t') {
+        start += 1;
+    }
+    while end > start && matches!(src[end - 1], b' ' | b'\t') {
+        end -= 1;
+    }
+    if end - start >= 2 && src[start] == b'"' && src[end - 1] == b'"' {
+        (start + 1, end - 1)
+    } else {
+        (start, end)
+    }
+}
+
+/// The header: the separator and, for each pose column present, its index.
+struct Header {
+    sep: u8,
+    convention: Convention,
+    /// For each column index up to the last pose column: which pose value it holds.
+    slots: Vec<Option<usize>>,
+    /// The pose columns by value, for messages.
+    names: Vec<String>,
+}
+
+fn read_header(src: &[u8], start: usize, end: usize) -> Result<Header, SyntaxError> {
+    let line = &src[start..end];
+    let count = |c: u8| memchr::memchr_iter(c, line).count();
+    let sep = [b',', b';', b'\t']
+        .into_iter()
+        .max_by_key(|&c| (count(c), c == b','))
+        .unwrap_or(b',');
+    let mut found: [Option<usize>; 6] = [None; 6];
+    let mut names = vec![String::new(); 6];
+    let (mut pos, mut column) = (start, 0);
+    loop {
+        let end_of_field = field_end(src, pos, end, sep)?;
+        let (a, b) = field_text(src, pos, end_of_field);
+        let name = String::from_utf8_lossy(&src[a..b]).trim().to_string();
+        if let Some(k) = POSE_COLUMNS
+            .iter()
+            .position(|c| c.eq_ignore_ascii_case(&name))
+        {
+            if found[k].is_some() {
+                return Err(SyntaxError::at(
+                    src,
+                    a,
+                    format!("the header names column {name:?} twice"),
+                ));
+            }
+            found[k] = Some(column);
+            names[k] = name;
+        }
+        if end_of_field >= end {
+            break;
+        }
+        pos = end_of_field + 1;
+        column += 1;
+    }
+    for (k, col) in found.iter().enumerate().take(3) {
+        if col.is_none() {
+            return Err(SyntaxError::at(
+                src,
+                start,
+                format!(
+                    "the header has no {:?} column; a CSV path needs columns x, y, z \
+                     (and w, p, r for FANUC angles in degrees)",
+                    POSE_COLUMNS[k]
+                ),
+            ));
+        }
+    }
+    let angles = found[3..].iter().filter(|c| c.is_some()).count();
+    let convention = match angles {
+        0 => Convention::Point,
+        3 => Convention::Fanuc,
+        _ => {
+            return Err(SyntaxError::at(
+                src,
+                start,
+                "the header has some of the columns w, p, r but not all three",
+            ));
+        }
+    };
+    let used = &found[..convention.len()];
+    let last = used.iter().flatten().max().copied().unwrap_or(0);
+    let mut slots = vec![None; last + 1];
+    for (k, col) in used.iter().enumerate() {
+        if let Some(c) = col {
+            slots[*c] = Some(k);
+        }
+    }
+    names.truncate(convention.len());
+    Ok(Header {
+        sep,
+        convention,
+        slots,
+        names,
+    })
+}
+
+/// Reads the pose fields of the row `start..end` into `fields`.
+fn read_row(
+    src: &[u8],
+    start: usize,
+    end: usize,
+    header: &Header,
+    fields: &mut [Field; 6],
+) -> Result<(), SyntaxError> {
+    let mut pos = start;
+    for (column, slot) in header.slots.iter().enumerate() {
+        if pos > end {
+            let missing = header.slots[column..]
+                .iter()
+                .flatten()
+                .next()
+                .copied()
+                .unwrap_or(0);
+            return Err(SyntaxError::at(
+                src,
+                end,
+                format!(
+                    "this row ends after {column} fields; column {:?} is missing",
+                    header.names[missing]
+                ),
+            ));
+        }
+        let field_end = field_end(src, pos, end, header.sep)?;
+        if let Some(k) = *slot {
+            let (a, b) = field_text(src, pos, field_end);
+            let number = parse_number(&src[a..b]).ok_or_else(|| {
+                let text = String::from_utf8_lossy(&src[a..b]);
+                SyntaxError::at(
+                    src,
+                    a,
+                    format!(
+                        "column {:?}: expected a number, found {text:?}",
+                        header.names[k]
+                    ),
+                )
+            })?;
+            fields[k] = Field { span: a..b, number };
+        }
+        pos = field_end + 1;
+    }
+    Ok(())
+}
+
+/// Corrects every row of a CSV path.
+pub fn apply(src: &[u8], correction: &Correction) -> Result<Applied, SyntaxError> {
+    let mut splice = Splice::new(src);
+    let mut pos = 0;
+    let mut header = None;
+    while pos < src.len() && header.is_none() {
+        let (end, next) = line_at(src, pos);
+        if !is_passive(&src[pos..end]) {
+            header = Some(read_header(src, pos, end)?);
+        }
+        pos = next;
+    }
+    let Some(header) = header else {
+        return Ok(Applied {
+            output: src.to_vec(),
+            poses: 0,
+            warnings: Vec::new(),
+        });
+    };
+    let blank = Field {
+        span: 0..0,
+        number: super::number::Number::new(
+            0.0,
+            NumberStyle {
+                decimals: 0,
+                leading_zero: true,
+                width: 0,
+            },
+        ),
+    };
+    let mut fields: [Field; 6] = std::array::from_fn(|_| blank.clone());
+    let n = header.convention.len();
+    let mut poses = 0;
+    while pos < src.len() {
+        let (end, next) = line_at(src, pos);
+        if !is_passive(&src[pos..end]) {
+            read_row(src, pos, end, &header, &mut fields)?;
+            header
+                .convention
+                .correct(&fields[..n], &correction.delta, &mut splice)?;
+            poses += 1;
+        }
+        pos = next;
+    }
+    Ok(Applied {
+        output: splice.finish(),
+        poses,
+        warnings: Vec::new(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::apply::PoseFrame;
+    use nalgebra::{Isometry3, Translation3};
+
+    fn shift(x: f64) -> Correction {
+        Correction {
+            frame: PoseFrame::Base,
+            delta: Isometry3::from_parts(Translation3::new(x, 0.0, 0.0), Default::default()),
+        }
+    }
+
+    fn run(text: &str, c: &Correction) -> Result<String, SyntaxError> {
+        apply(text.as_bytes(), c).map(|a| String::from_utf8(a.output).unwrap())
+    }
+
+    #[test]
+    fn moves_the_pose_columns_and_keeps_the_rest() {
+        let text =
+            "# cell 4\r\nid;X;y;z;speed\r\n1;10.5;\"2\";3.25;100\r\n\r\n2; -1.0 ;0;0;\"a;b\"\r\n";
+        let out = run(text, &shift(1.0)).unwrap();
+        assert_eq!(
+            out,
+            "# cell 4\r\nid;X;y;z;speed\r\n1;11.50;\"2\";3.25;100\r\n\r\n2; 0.00 ;0;0;\"a;b\"\r\n"
+        );
+    }
+
+    #[test]
+    fn errors_name_line_column_and_field() {
+        let c = shift(1.0);
+        let err = run("x,y,z\n1,2,3\n1,2\n", &c).unwrap_err();
+        assert_eq!(err.line, 3);
+        assert!(err.message.contains("\"z\" is missing"), "{}", err.message);
+        let err = run("x,y,z\n1,abc,3\n", &c).unwrap_err();
+        assert_eq!((err.line, err.column), (2, 3));
+        assert!(err.message.contains("column \"y\""), "{}", err.message);
+        let err = run("a,b\n1,2\n", &c).unwrap_err();
+        assert!(err.message.contains("no \"x\" column"), "{}", err.message);
+        let err = run("x,y,z,w\n", &c).unwrap_err();
+        assert!(err.message.contains("not all three"), "{}", err.message);
+        assert_eq!(apply(b"x,y,z\n", &c).unwrap().poses, 0);
+        assert_eq!(apply(b"", &c).unwrap().poses, 0);
+    }
+}

@@ -1,0 +1,6 @@
+//! placeholder
+#![allow(missing_docs)]
+pub enum Controller {
+    Kuka,
+}
+pub fn export_frame() {}

@@ -1,0 +1,379 @@
+//! Numbers as robot files print them: read fast, written back with the decimals they had.
+//!
+//! A number is read together with its [`NumberStyle`] (decimals after the point, whether a
+//! value below one had its leading `0`, the width it was padded to). A corrected value is
+//! printed with the same decimals, but never fewer than its [`Quantity`] needs to keep the
+//! correction (a quaternion written `1` gets six decimals once it is rotated). A value that
+//! did not change at its printed precision keeps its original text byte for byte.
+//!
+//! Reading takes the exact fast path of Clinger (an integer mantissa below 2^53 divided by an
+//! exact power of ten is correctly rounded); anything else goes to the standard library.
+//! Writing scales by 10^decimals and prints the integer with `itoa`; a value within rounding
+//! of a half-way point goes to `format!`, so the text is always the standard library's.
+
+use std::io::Write as _;
+
+/// What a number measures: sets the fewest decimals a changed value is printed with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Quantity {
+    /// A length in millimetres (0.005 mm at 2 decimals).
+    Millimetre,
+    /// An angle in degrees (0.0005° at 3 decimals, 0.009 mm at 1 m).
+    Degree,
+    /// A length in metres (UR; 0.005 mm at 5 decimals).
+    Metre,
+    /// An angle in radians (UR rotation vector; 5e-6 rad at 5 decimals).
+    Radian,
+    /// A unit quaternion component (ABB; 5e-7 at 6 decimals).
+    Quaternion,
+}
+
+impl Quantity {
+    /// The fewest decimals a changed value of this quantity is printed with.
+    pub const fn min_decimals(self) -> u8 {
+        match self {
+            Quantity::Millimetre => 2,
+            Quantity::Degree => 3,
+            Quantity::Metre | Quantity::Radian => 5,
+            Quantity::Quaternion => 6,
+        }
+    }
+}
+
+/// How a number was printed in its file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct NumberStyle {
+    /// Digits after the decimal point (for `1.5e-3`, the decimals of its fixed form).
+    pub decimals: u8,
+    /// `false` when a value below one was written without its leading zero (`.5`).
+    pub leading_zero: bool,
+    /// The width the number was right-aligned to with spaces (0: not aligned).
+    pub width: u8,
+}
+
+/// A number read from a file, with the way it was printed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Number {
+    /// Its value.
+    pub value: f64,
+    /// How it was printed.
+    pub style: NumberStyle,
+    /// The printed digits as an integer (`value * 10^decimals`), when read on the fast path.
+    scaled: Option<i64>,
+}
+
+/// Exact powers of ten as `f64`.
+const POW10: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
+
+/// Most decimals a number is printed with.
+const MAX_DECIMALS: u8 = 17;
+
+/// Reads a decimal number (`-12.5`, `.5`, `3`, `9E+09`); `None` unless all of `text` is one
+/// finite number.
+pub fn parse_number(text: &[u8]) -> Option<Number> {
+    let mut i = 0;
+    let negative = match text.first() {
+        Some(b'-') => {
+            i = 1;
+            true
+        }
+        Some(b'+') => {
+            i = 1;
+            false
+        }
+        _ => false,
+    };
+    let mut mantissa: u64 = 0;
+    let mut digits = 0usize;
+    let int_start = i;
+    while let Some(d) = text.get(i).filter(|c| c.is_ascii_digit()) {
+        mantissa = mantissa.wrapping_mul(10).wrapping_add(u64::from(d - b'0'));
+        digits += 1;
+        i += 1;
+    }
+    let int_digits = i - int_start;
+    let mut frac_digits = 0usize;
+    if text.get(i) == Some(&b'.') {
+        i += 1;
+        while let Some(d) = text.get(i).filter(|c| c.is_ascii_digit()) {
+            mantissa = mantissa.wrapping_mul(10).wrapping_add(u64::from(d - b'0'));
+            digits += 1;
+            frac_digits += 1;
+            i += 1;
+        }
+    }
+    if digits == 0 {
+        return None;
+    }
+    let mut exponent: Option<i64> = None;
+    if matches!(text.get(i), Some(b'e' | b'E')) {
+        i += 1;
+        let exp_negative = match text.get(i) {
+            Some(b'-') => {
+                i += 1;
+                true
+            }
+            Some(b'+') => {
+                i += 1;
+                false
+            }
+            _ => false,
+        };
+        let exp_start = i;
+        let mut e: i64 = 0;
+        while let Some(d) = text.get(i).filter(|c| c.is_ascii_digit()) {
+            e = (e * 10 + i64::from(d - b'0')).min(100_000);
+            i += 1;
+        }
+        if i == exp_start {
+            return None;
+        }
+        exponent = Some(if exp_negative { -e } else { e });
+    }
+    if i != text.len() {
+        return None;
+    }
+    let leading_zero = int_digits > 0 || !(frac_digits > 0);
+    if exponent.is_none() && digits <= 15 && frac_digits < POW10.len() {
+        let magnitude = mantissa as f64 / POW10[frac_digits];
+        let signed = mantissa as i64;
+        return Some(Number {
+            value: if negative { -magnitude } else { magnitude },
+            style: NumberStyle {
+                decimals: frac_digits.min(MAX_DECIMALS as usize) as u8,
+                leading_zero,
+                width: 0,
+            },
+            scaled: (frac_digits <= MAX_DECIMALS as usize).then_some(if negative {
+                -signed
+            } else {
+                signed
+            }),
+        });
+    }
+    let value: f64 = std::str::from_utf8(text).ok()?.parse().ok()?;
+    if !value.is_finite() {
+        return None;
+    }
+    let decimals = (frac_digits as i64 - exponent.unwrap_or(0)).clamp(0, i64::from(MAX_DECIMALS));
+    Some(Number {
+        value,
+        style: NumberStyle {
+            decimals: decimals as u8,
+            leading_zero,
+            width: 0,
+        },
+        scaled: None,
+    })
+}
+
+/// `value * 10^decimals` rounded to an integer, when that is certainly what the decimal
+/// expansion of `value` rounds to (`None` near a half-way point or for large values).
+fn scaled_round(value: f64, decimals: u8) -> Option<i64> {
+    let scale = *POW10.get(usize::from(decimals))?;
+    let s = value * scale;
+    // Below 2^31 the product is off by at most 2^-22 from the exact one.
+    if !(s.abs() < 2_147_483_648.0) {
+        return None;
+    }
+    let frac = (s - s.trunc()).abs();
+    if (frac - 0.5).abs() < 1.0 / 1_048_576.0 {
+        return None;
+    }
+    Some(s.round() as i64)
+}
+
+/// Appends `value` with `decimals` digits after the point, as `format!("{:.*}")` prints it,
+/// but never `-0.00`, and without the leading zero of a value below one unless `leading_zero`.
+pub fn write_fixed(out: &mut Vec<u8>, value: f64, decimals: u8, leading_zero: bool) {
+    match scaled_round(value, decimals) {
+        Some(n) => write_scaled(out, n, decimals, leading_zero),
+        None => write_slow(out, value, decimals, leading_zero),
+    }
+}
+
+/// Appends the integer `n` as a number with `decimals` of its digits after the point.
+fn write_scaled(out: &mut Vec<u8>, n: i64, decimals: u8, leading_zero: bool) {
+    if n < 0 {
+        out.push(b'-');
+    }
+    let mut buffer = itoa::Buffer::new();
+    let digits = buffer.format(n.unsigned_abs()).as_bytes();
+    let d = usize::from(decimals);
+    if d == 0 {
+        out.extend_from_slice(digits);
+    } else if digits.len() <= d {
+        if leading_zero {
+            out.push(b'0');
+        }
+        out.push(b'.');
+        out.extend(std::iter::repeat_n(b'0', d - digits.len()));
+        out.extend_from_slice(digits);
+    } else {
+        let (int, frac) = digits.split_at(digits.len() - d);
+        out.extend_from_slice(int);
+        out.push(b'.');
+        out.extend_from_slice(frac);
+    }
+}
+
+/// The standard library's fixed notation, cleaned as [`write_fixed`] promises.
+fn write_slow(out: &mut Vec<u8>, value: f64, decimals: u8, leading_zero: bool) {
+    let start = out.len();
+    // Writing to a Vec cannot fail.
+    let _ = write!(out, "{:.*}", usize::from(decimals), value);
+    let text = &out[start..];
+    if text.first() == Some(&b'-') && text[1..].iter().all(|&c| c == b'0' || c == b'.') {
+        out.remove(start);
+    }
+    if !leading_zero {
+        let sign = usize::from(out.get(start) == Some(&b'-'));
+        if out.get(start + sign) == Some(&b'0') && out.get(start + sign + 1) == Some(&b'.') {
+            out.remove(start + sign);
+        }
+    }
+}
+
+impl Number {
+    /// A number with the given value and style (for tests and synthetic input).
+    pub fn new(value: f64, style: NumberStyle) -> Self {
+        Self {
+            value,
+            style,
+            scaled: None,
+        }
+    }
+
+    /// Whether `value` prints as this number with `decimals` (at least this number's own).
+    pub fn prints_as(&self, value: f64, decimals: u8) -> bool {
+        let extra = u32::from(decimals.saturating_sub(self.style.decimals));
+        let old = self
+            .scaled
+            .and_then(|s| s.checked_mul(10i64.checked_pow(extra)?));
+        if let (Some(old), Some(new)) = (old, scaled_round(value, decimals)) {
+            return old == new;
+        }
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        write_fixed(&mut a, self.value, decimals, true);
+        write_fixed(&mut b, value, decimals, true);
+        a == b
+    }
+
+    /// Appends the text for `value` in place of this number, whose text was `original`.
+    ///
+    /// `value` is printed with this number's decimals, at least `quantity`'s, right-aligned
+    /// to the original width when the number was aligned; `original` is kept when it reads
+    /// the same at that precision.
+    pub fn rewrite(&self, out: &mut Vec<u8>, original: &[u8], value: f64, quantity: Quantity) {
+        let decimals = self.style.decimals.max(quantity.min_decimals());
+        if self.prints_as(value, decimals) {
+            out.extend_from_slice(original);
+            return;
+        }
+        let start = out.len();
+        write_fixed(out, value, decimals, self.style.leading_zero);
+        let width = usize::from(self.style.width);
+        if width > 0 {
+            let len = out.len() - start;
+            let pad = width.saturating_sub(len).max(1);
+            out.splice(start..start, std::iter::repeat_n(b' ', pad));
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn fixed(value: f64, decimals: u8) -> String {
+        let mut out = Vec::new();
+        write_fixed(&mut out, value, decimals, true);
+        String::from_utf8(out).unwrap()
+    }
+
+    #[test]
+    fn reads_the_forms_robot_files_use() {
+        let n = parse_number(b"-300.500").unwrap();
+        assert_eq!(n.value, -300.5);
+        assert_eq!(n.style.decimals, 3);
+        let n = parse_number(b".4163").unwrap();
+        assert_eq!(n.value, 0.4163);
+        assert!(!n.style.leading_zero);
+        let n = parse_number(b"9E+09").unwrap();
+        assert_eq!(n.value, 9e9);
+        assert_eq!(n.style.decimals, 0);
+        assert_eq!(parse_number(b"1.5e-3").unwrap().style.decimals, 4);
+        assert_eq!(parse_number(b"+7").unwrap().value, 7.0);
+        for bad in [
+            &b""[..],
+            b"-",
+            b".",
+            b"1.2.3",
+            b"1e",
+            b"1e+",
+            b"abc",
+            b"1,0",
+            b"1e999",
+        ] {
+            assert!(parse_number(bad).is_none(), "{bad:?}");
+        }
+    }
+
+    #[test]
+    fn writes_like_the_standard_library_without_negative_zero() {
+        assert_eq!(fixed(-0.0004, 3), "0.000");
+        assert_eq!(fixed(-0.0006, 3), "-0.001");
+        assert_eq!(fixed(0.125, 2), "0.12");
+        assert_eq!(fixed(1250.0, 0), "1250");
+        assert_eq!(fixed(3e12, 3), format!("{:.3}", 3e12));
+        let mut out = Vec::new();
+        write_fixed(&mut out, -0.25, 4, false);
+        assert_eq!(out, b"-.2500");
+    }
+
+    #[test]
+    fn unchanged_values_keep_their_text_and_changed_ones_gain_decimals() {
+        let n = parse_number(b"1").unwrap();
+        let mut out = Vec::new();
+        n.rewrite(&mut out, b"1", 1.0 - 1e-12, Quantity::Quaternion);
+        assert_eq!(out, b"1");
+        out.clear();
+        n.rewrite(&mut out, b"1", 0.99996192, Quantity::Quaternion);
+        assert_eq!(out, b"0.999962");
+        let mut aligned = parse_number(b"1250.000").unwrap();
+        aligned.style.width = 10;
+        out.clear();
+        aligned.rewrite(&mut out, b"  1250.000", -1250.5, Quantity::Millimetre);
+        assert_eq!(out, b" -1250.500");
+    }
+
+    /// The standard library's text, with `-0.000` written `0.000`.
+    fn std_fixed(value: f64, decimals: u8) -> String {
+        let text = format!("{:.*}", usize::from(decimals), value);
+        match text.strip_prefix('-') {
+            Some(rest) if rest.bytes().all(|c| c == b'0' || c == b'.') => rest.to_string(),
+            _ => text,
+        }
+    }
+
+    proptest! {
+        #[test]
+        fn fast_paths_agree_with_the_standard_library(v in -1e7f64..1e7, d in 0u8..10) {
+            prop_assert_eq!(fixed(v, d), std_fixed(v, d));
+            let text = format!("{:.*}", usize::from(d), v);
+            let n = parse_number(text.as_bytes()).unwrap();
+            prop_assert_eq!(n.value, text.parse::<f64>().unwrap());
+            prop_assert_eq!(n.style.decimals, d);
+        }
+
+        #[test]
+        fn near_half_way_points_agree_too(m in -100_000i64..100_000, d in 1u8..6) {
+            let v = (m as f64 + 0.5) / POW10[usize::from(d)];
+            prop_assert_eq!(fixed(v, d), std_fixed(v, d));
+        }
+    }
+}

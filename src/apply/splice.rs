@@ -1,0 +1,63 @@
+//! Rewriting a text in one pass: copy every byte, replace only the numbers of the poses.
+
+use std::ops::Range;
+
+use super::number::{Number, Quantity};
+
+/// A number of a pose in the text: where it is and what it says.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Field {
+    /// Its bytes in the text (with the padding before it when it was aligned).
+    pub span: Range<usize>,
+    /// Its value and style.
+    pub number: Number,
+}
+
+/// The output being built from a source text: the source with some spans replaced.
+///
+/// Replacements must come in increasing order of position; everything between them is
+/// copied unchanged.
+pub struct Splice<'a> {
+    src: &'a [u8],
+    out: Vec<u8>,
+    copied_to: usize,
+}
+
+impl<'a> Splice<'a> {
+    /// Starts the output of `src`.
+    pub fn new(src: &'a [u8]) -> Self {
+        Self {
+            src,
+            out: Vec::with_capacity(src.len() + src.len() / 8 + 64),
+            copied_to: 0,
+        }
+    }
+
+    /// The source text.
+    pub fn src(&self) -> &'a [u8] {
+        self.src
+    }
+
+    /// Writes `value` in place of `field`.
+    pub fn replace(&mut self, field: &Field, value: f64, quantity: Quantity) {
+        debug_assert!(
+            field.span.start >= self.copied_to,
+            "replacements out of order"
+        );
+        self.out
+            .extend_from_slice(&self.src[self.copied_to..field.span.start]);
+        field.number.rewrite(
+            &mut self.out,
+            &self.src[field.span.clone()],
+            value,
+            quantity,
+        );
+        self.copied_to = field.span.end;
+    }
+
+    /// The whole output: the source up to its end copied after the last replacement.
+    pub fn finish(mut self) -> Vec<u8> {
+        self.out.extend_from_slice(&self.src[self.copied_to..]);
+        self.out
+    }
+}
