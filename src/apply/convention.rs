@@ -37,7 +37,7 @@ impl Convention {
     }
 
     /// How many numbers a pose has.
-    pub fn len(self) -> usize {
+    pub fn count(self) -> usize {
         self.quantities().len()
     }
 
@@ -68,7 +68,11 @@ impl Convention {
                 let given = [v[0], v[1], v[2], v[3], v[4], v[5], v[6]];
                 let pose = pose::from_abb(given, "robtarget").map_err(|e| e.to_string())?;
                 let a = pose::to_abb(&(delta * pose));
-                let q = nearest_quaternion([a[3], a[4], a[5], a[6]], [v[3], v[4], v[5], v[6]]);
+                // Keep the file's norm (a quaternion printed with few digits is not exactly
+                // unit): the controller normalises it, and unchanged values keep their text.
+                let norm = (v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6]).sqrt();
+                let q = nearest_quaternion([a[3], a[4], a[5], a[6]], [v[3], v[4], v[5], v[6]])
+                    .map(|c| c * norm);
                 out.copy_from_slice(&[a[0], a[1], a[2], q[0], q[1], q[2], q[3]]);
             }
             Convention::Ur => {
@@ -89,7 +93,7 @@ impl Convention {
         delta: &Isometry3<f64>,
         splice: &mut Splice<'_>,
     ) -> Result<(), SyntaxError> {
-        let n = self.len();
+        let n = self.count();
         debug_assert_eq!(fields.len(), n);
         let mut values = [0.0; 7];
         for (value, field) in values.iter_mut().zip(fields) {

@@ -147,7 +147,7 @@ fn read_header(src: &[u8], start: usize, end: usize) -> Result<Header, SyntaxErr
             ));
         }
     };
-    let used = &found[..convention.len()];
+    let used = &found[..convention.count()];
     let last = used.iter().flatten().max().copied().unwrap_or(0);
     let mut slots = vec![None; last + 1];
     for (k, col) in used.iter().enumerate() {
@@ -155,7 +155,7 @@ fn read_header(src: &[u8], start: usize, end: usize) -> Result<Header, SyntaxErr
             slots[*c] = Some(k);
         }
     }
-    names.truncate(convention.len());
+    names.truncate(convention.count());
     Ok(Header {
         sep,
         convention,
@@ -242,7 +242,7 @@ pub fn apply(src: &[u8], correction: &Correction) -> Result<Applied, SyntaxError
         ),
     };
     let mut fields: [Field; 6] = std::array::from_fn(|_| blank.clone());
-    let n = header.convention.len();
+    let n = header.convention.count();
     let mut poses = 0;
     while pos < src.len() {
         let (end, next) = line_at(src, pos);

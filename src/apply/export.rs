@@ -79,7 +79,9 @@ pub fn export_frame(
                 .iter()
                 .zip(k)
                 .enumerate()
-                .map(|(i, (name, v))| format!("{name} {}", list(&[v], if i < 3 { 3 } else { 4 }, "")))
+                .map(|(i, (name, v))| {
+                    format!("{name} {}", list(&[v], if i < 3 { 3 } else { 4 }, ""))
+                })
                 .collect();
             format!("BASE_DATA[{n}]={{{}}}\n", parts.join(","))
         }
@@ -93,12 +95,15 @@ pub fn export_frame(
         }
         Controller::Fanuc => {
             let f = pose::to_fanuc(base_T_measured);
-            let mut out = format!(
-                "! UFRAME[{n}] X,Y,Z,W,P,R (mm, deg) ;\nPR[{register}]=LPOS-LPOS ;\n"
-            );
+            let mut out =
+                format!("! UFRAME[{n}] X,Y,Z,W,P,R (mm, deg) ;\nPR[{register}]=LPOS-LPOS ;\n");
             for (i, v) in f.iter().enumerate() {
                 let decimals = if i < 3 { 3 } else { 4 };
-                out.push_str(&format!("PR[{register},{}]={} ;\n", i + 1, list(&[*v], decimals, "")));
+                out.push_str(&format!(
+                    "PR[{register},{}]={} ;\n",
+                    i + 1,
+                    list(&[*v], decimals, "")
+                ));
             }
             out.push_str(&format!("UFRAME[{n}]=PR[{register}] ;\n"));
             out
@@ -135,8 +140,14 @@ mod tests {
              [0.707107,0.000000,0.000000,0.707107]],[[0,0,0],[1,0,0,0]]];\n"
         );
         let fanuc = export_frame(&frame, Controller::Fanuc, 1, 20);
-        assert!(fanuc.contains("PR[20]=LPOS-LPOS ;\nPR[20,1]=1000.000 ;\n"), "{fanuc}");
-        assert!(fanuc.ends_with("PR[20,6]=90.0000 ;\nUFRAME[1]=PR[20] ;\n"), "{fanuc}");
+        assert!(
+            fanuc.contains("PR[20]=LPOS-LPOS ;\nPR[20,1]=1000.000 ;\n"),
+            "{fanuc}"
+        );
+        assert!(
+            fanuc.ends_with("PR[20,6]=90.0000 ;\nUFRAME[1]=PR[20] ;\n"),
+            "{fanuc}"
+        );
         assert_eq!(
             export_frame(&frame, Controller::Yaskawa, 1, 0),
             "//UFRAME 1\n///BUSER 1000.000,-250.500,300.250,0.0000,0.0000,90.0000\n"

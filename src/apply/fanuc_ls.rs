@@ -111,14 +111,22 @@ fn groups(c: &mut Cursor<'_>, name: &str) -> Result<Vec<Group>, SyntaxError> {
             let field = equals_value(c, &what)?;
             if let Some(k) = COMPONENTS.iter().position(|k| key.eq_ignore_ascii_case(k)) {
                 if group.cartesian[k].is_some() {
-                    return Err(SyntaxError::at(c.src, field.span.start, format!("{what} appears twice")));
+                    return Err(SyntaxError::at(
+                        c.src,
+                        field.span.start,
+                        format!("{what} appears twice"),
+                    ));
                 }
                 group.cartesian[k] = Some(field);
-            } else if key.len() > 1 && (key[0] == b'J' || key[0] == b'j') && key[1].is_ascii_digit() {
+            } else if key.len() > 1 && (key[0] == b'J' || key[0] == b'j') && key[1].is_ascii_digit()
+            {
                 group.joints = true;
             }
         } else {
-            return Err(c.error(format!("{name}: expected : or = after {}", String::from_utf8_lossy(key))));
+            return Err(c.error(format!(
+                "{name}: expected : or = after {}",
+                String::from_utf8_lossy(key)
+            )));
         }
     }
 }
@@ -148,7 +156,12 @@ impl Seen {
             ));
         }
         let world = self.user_frames.contains("0");
-        let user: Vec<&str> = self.user_frames.iter().map(String::as_str).filter(|u| *u != "0").collect();
+        let user: Vec<&str> = self
+            .user_frames
+            .iter()
+            .map(String::as_str)
+            .filter(|u| *u != "0")
+            .collect();
         match frame {
             PoseFrame::Base if !user.is_empty() => out.push(format!(
                 "positions are in user frame UF {}, but the base correction was applied as if \
@@ -172,7 +185,11 @@ pub fn apply(src: &[u8], correction: &Correction) -> Result<Applied, SyntaxError
     let mut poses = 0;
     let mut seen = Seen::default();
     let Some(start) = pos_section(src) else {
-        return Ok(Applied { output: src.to_vec(), poses, warnings: Vec::new() });
+        return Ok(Applied {
+            output: src.to_vec(),
+            poses,
+            warnings: Vec::new(),
+        });
     };
     let mut c = Cursor::new(src, start);
     loop {
@@ -188,7 +205,11 @@ pub fn apply(src: &[u8], correction: &Correction) -> Result<Applied, SyntaxError
             _ => {}
         }
         if !(c.ident().is_some_and(|w| w.eq_ignore_ascii_case(b"P")) && c.peek() == Some(b'[')) {
-            return Err(SyntaxError::at(src, header, "expected a position P[n]{ ... }; in /POS"));
+            return Err(SyntaxError::at(
+                src,
+                header,
+                "expected a position P[n]{ ... }; in /POS",
+            ));
         }
         match memchr::memchr2(b']', b'\n', &src[c.pos..]) {
             Some(i) if src[c.pos + i] == b']' => c.pos += i + 1,
@@ -209,11 +230,19 @@ pub fn apply(src: &[u8], correction: &Correction) -> Result<Applied, SyntaxError
                 continue;
             }
             if !first {
-                seen.other_groups.push(format!("{name} GP{}", String::from_utf8_lossy(&group.number)));
+                seen.other_groups.push(format!(
+                    "{name} GP{}",
+                    String::from_utf8_lossy(&group.number)
+                ));
                 continue;
             }
             let Some(fields) = complete(&group.cartesian) else {
-                let at = group.cartesian.iter().flatten().next().map_or(header, |f| f.span.start);
+                let at = group
+                    .cartesian
+                    .iter()
+                    .flatten()
+                    .next()
+                    .map_or(header, |f| f.span.start);
                 return Err(SyntaxError::at(
                     src,
                     at,
@@ -221,7 +250,8 @@ pub fn apply(src: &[u8], correction: &Correction) -> Result<Applied, SyntaxError
                 ));
             };
             if let Some(uf) = &group.user_frame {
-                seen.user_frames.insert(String::from_utf8_lossy(uf).into_owned());
+                seen.user_frames
+                    .insert(String::from_utf8_lossy(uf).into_owned());
             }
             Convention::Fanuc.correct(&fields, &correction.delta, &mut splice)?;
             poses += 1;
@@ -239,7 +269,11 @@ fn complete(fields: &[Option<Field>; 6]) -> Option<[Field; 6]> {
     if fields.iter().any(Option::is_none) {
         return None;
     }
-    Some(std::array::from_fn(|i| fields[i].clone().unwrap_or_else(|| unreachable!("checked above"))))
+    Some(std::array::from_fn(|i| {
+        fields[i]
+            .clone()
+            .unwrap_or_else(|| unreachable!("checked above"))
+    }))
 }
 
 #[cfg(test)]
@@ -265,7 +299,10 @@ mod tests {
         let applied = run(PROGRAM, PoseFrame::Base).unwrap();
         assert_eq!(applied.poses, 1);
         let out = String::from_utf8(applied.output).unwrap();
-        assert!(out.contains("\tX =  -750.000  mm,\tY =  -300.500  mm,\tZ =     0.500  mm,\n"), "{out}");
+        assert!(
+            out.contains("\tX =  -750.000  mm,\tY =  -300.500  mm,\tZ =     0.500  mm,\n"),
+            "{out}"
+        );
         assert!(out.contains("\tE1=     0.000  mm\n"), "{out}");
         assert!(out.contains("CONFIG : 'N U T, 0, 0, 0',"), "{out}");
         assert_eq!(applied.warnings.len(), 2, "{:?}", applied.warnings);
@@ -283,6 +320,9 @@ mod tests {
         let partial = PROGRAM.replace("\tW =   180.000 deg,", "");
         let err = run(&partial, PoseFrame::Base).unwrap_err();
         assert!(err.message.contains("needs all of"), "{}", err.message);
-        assert_eq!(run("/PROG T\n/MN\n/END\n", PoseFrame::Base).unwrap().poses, 0);
+        assert_eq!(
+            run("/PROG T\n/MN\n/END\n", PoseFrame::Base).unwrap().poses,
+            0
+        );
     }
 }

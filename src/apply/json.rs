@@ -106,7 +106,10 @@ impl Parser<'_> {
                         return Err(SyntaxError::at(
                             self.c.src,
                             key_start,
-                            format!("member `{}` appears twice in this object", MEMBERS[k][0] as char),
+                            format!(
+                                "member `{}` appears twice in this object",
+                                MEMBERS[k][0] as char
+                            ),
                         ));
                     }
                     members[k] = Some(match value {
@@ -144,7 +147,7 @@ impl Parser<'_> {
             }
         };
         let mut fields = Vec::with_capacity(6);
-        for (k, member) in members[..convention.len()].iter().enumerate() {
+        for (k, member) in members[..convention.count()].iter().enumerate() {
             match member {
                 Some(Member::Number(f)) => fields.push(f.clone()),
                 Some(Member::Other(at)) => {
@@ -217,13 +220,20 @@ mod tests {
             out,
             r#"{"units": "mm", "a": [{"x": 1, "y": 2, "z": 13.50, "approach": {"x":0,"y":0,"z":-40.00}, "tag": "z"}]}"#
         );
-        assert_eq!(run(r#"[{"x": 1, "y": 2}]"#).unwrap(), r#"[{"x": 1, "y": 2}]"#);
+        assert_eq!(
+            run(r#"[{"x": 1, "y": 2}]"#).unwrap(),
+            r#"[{"x": 1, "y": 2}]"#
+        );
     }
 
     #[test]
     fn bad_documents_say_where() {
         let err = run("{\"x\": 1, \"y\": 2, \"z\": \"3\"}").unwrap_err();
-        assert!(err.message.contains("`z` is not a number"), "{}", err.message);
+        assert!(
+            err.message.contains("`z` is not a number"),
+            "{}",
+            err.message
+        );
         let err = run("[{\"x\": 1, \"y\": 2, \"z\": 3, \"w\": 0}]").unwrap_err();
         assert!(err.message.contains("not all three"), "{}", err.message);
         let err = run("{\"units\": \"m\", \"x\": 1}").unwrap_err();

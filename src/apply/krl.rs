@@ -41,7 +41,11 @@ fn skip_index(c: &mut Cursor<'_>) -> Result<(), SyntaxError> {
             c.pos += i + 1;
             Ok(())
         }
-        _ => Err(super::SyntaxError::at(c.src, open, "this [ is never closed")),
+        _ => Err(super::SyntaxError::at(
+            c.src,
+            open,
+            "this [ is never closed",
+        )),
     }
 }
 
@@ -78,7 +82,10 @@ fn read_pose(c: &mut Cursor<'_>, name: &str) -> Result<[Field; 6], SyntaxError> 
             break;
         }
         let Some(component) = c.ident() else {
-            return Err(c.error(format!("{name}: expected a component name such as X")));
+            return Err(c.error(format!(
+                "{name}: expected a component name such as X, found {:?}",
+                c.excerpt(c.pos)
+            )));
         };
         c.skip_spaces();
         match COMPONENTS.iter().position(|k| is(component, k)) {
@@ -124,10 +131,12 @@ enum Statement {
 }
 
 /// Reads the start of a statement up to its `=`; remembers pose arrays in `pose_names`.
-fn statement(c: &mut Cursor<'_>, pose_names: &mut HashSet<Vec<u8>>) -> Result<Statement, SyntaxError> {
+fn statement(
+    c: &mut Cursor<'_>,
+    pose_names: &mut HashSet<Vec<u8>>,
+) -> Result<Statement, SyntaxError> {
     let mut word = c.ident();
-    while let Some(w) = word.filter(|w| is(w, b"DECL") || is(w, b"GLOBAL") || is(w, b"CONST")) {
-        let _ = w;
+    while word.is_some_and(|w| is(w, b"DECL") || is(w, b"GLOBAL") || is(w, b"CONST")) {
         c.skip_spaces();
         word = c.ident();
     }
@@ -151,7 +160,8 @@ fn statement(c: &mut Cursor<'_>, pose_names: &mut HashSet<Vec<u8>>) -> Result<St
     };
     let start = c.pos;
     skip_index(c)?;
-    let name = String::from_utf8_lossy(c.src[start - name.len()..c.pos].trim_ascii_end()).into_owned();
+    let name =
+        String::from_utf8_lossy(c.src[start - name.len()..c.pos].trim_ascii_end()).into_owned();
     c.skip_spaces();
     if !c.eat(b'=') {
         return Ok(Statement::Other);
@@ -226,7 +236,10 @@ mod tests {
         let applied = run(text).unwrap();
         assert_eq!(applied.poses, 2);
         let out = String::from_utf8(applied.output).unwrap();
-        assert!(out.contains("{x 2.50,Y 2,Z 3,A 0,B 0,C 0,S 6,T 27} ; p\r\n"), "{out}");
+        assert!(
+            out.contains("{x 2.50,Y 2,Z 3,A 0,B 0,C 0,S 6,T 27} ; p\r\n"),
+            "{out}"
+        );
         assert!(out.contains("F[1]={X 1.00,Y 0,"), "{out}");
         assert!(applied.warnings[0].contains("XHOME"));
     }

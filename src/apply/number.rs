@@ -136,7 +136,7 @@ pub fn parse_number(text: &[u8]) -> Option<Number> {
     if i != text.len() {
         return None;
     }
-    let leading_zero = int_digits > 0 || !(frac_digits > 0);
+    let leading_zero = int_digits > 0 || frac_digits == 0;
     if exponent.is_none() && digits <= 15 && frac_digits < POW10.len() {
         let magnitude = mantissa as f64 / POW10[frac_digits];
         let signed = mantissa as i64;
@@ -176,7 +176,7 @@ fn scaled_round(value: f64, decimals: u8) -> Option<i64> {
     let scale = *POW10.get(usize::from(decimals))?;
     let s = value * scale;
     // Below 2^31 the product is off by at most 2^-22 from the exact one.
-    if !(s.abs() < 2_147_483_648.0) {
+    if s.is_nan() || s.abs() >= 2_147_483_648.0 {
         return None;
     }
     let frac = (s - s.trunc()).abs();

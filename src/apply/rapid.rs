@@ -16,7 +16,8 @@ use super::splice::{Field, Splice};
 use super::{Applied, Correction, SyntaxError};
 
 /// The shape of a robtarget, for messages.
-const SHAPE: &str = "[[x,y,z],[q1,q2,q3,q4],[cf1,cf4,cf6,cfx],[eax_a,eax_b,eax_c,eax_d,eax_e,eax_f]]";
+const SHAPE: &str =
+    "[[x,y,z],[q1,q2,q3,q4],[cf1,cf4,cf6,cfx],[eax_a,eax_b,eax_c,eax_d,eax_e,eax_f]]";
 
 /// An item of an aggregate.
 enum Node {
@@ -124,23 +125,44 @@ fn robtarget_fields(node: &Node) -> Result<[&Field; 7], (usize, String)> {
         return Err((node.start(), format!("expected a robtarget {SHAPE}")));
     };
     if parts.len() != 4 {
-        return Err((*open, format!("a robtarget has 4 parts, this has {}: {SHAPE}", parts.len())));
+        return Err((
+            *open,
+            format!("a robtarget has 4 parts, this has {}: {SHAPE}", parts.len()),
+        ));
     }
     let mut fields = Vec::with_capacity(7);
-    for (part, (len, name)) in parts.iter().zip([(3, "trans"), (4, "rot"), (4, "robconf"), (6, "extax")]) {
+    for (part, (len, name)) in
+        parts
+            .iter()
+            .zip([(3, "trans"), (4, "rot"), (4, "robconf"), (6, "extax")])
+    {
         let Node::Aggregate(at, items) = part else {
-            return Err((part.start(), format!("robtarget {name}: expected [{len} values]")));
+            return Err((
+                part.start(),
+                format!("robtarget {name}: expected [{len} values]"),
+            ));
         };
         if items.len() != len {
-            return Err((*at, format!("robtarget {name}: expected {len} values, found {}", items.len())));
+            return Err((
+                *at,
+                format!(
+                    "robtarget {name}: expected {len} values, found {}",
+                    items.len()
+                ),
+            ));
         }
-        if len == 4 && name == "robconf" || name == "extax" {
+        if name == "robconf" || name == "extax" {
             continue;
         }
         for it in items {
             match it {
                 Node::Number(f) => fields.push(f),
-                other => return Err((other.start(), format!("robtarget {name}: expected a number"))),
+                other => {
+                    return Err((
+                        other.start(),
+                        format!("robtarget {name}: expected a number"),
+                    ));
+                }
             }
         }
     }
@@ -276,7 +298,10 @@ mod tests {
         assert_eq!(applied.poses, 4);
         let out = String::from_utf8(applied.output).unwrap();
         assert!(out.contains("! [[1,2,3]"), "{out}");
-        assert!(out.contains("p10:=[[1.00,4.00,3],[1,0,0,0],[0,0,0,0],[9E9,"), "{out}");
+        assert!(
+            out.contains("p10:=[[1.00,4.00,3],[1,0,0,0],[0,0,0,0],[9E9,"),
+            "{out}"
+        );
         assert!(out.contains("MoveL [[0,1.00,0],"), "{out}");
         assert_eq!(out.matches("[[0,2.00,0]").count(), 2, "{out}");
     }
@@ -284,11 +309,21 @@ mod tests {
     #[test]
     fn a_declared_robtarget_of_the_wrong_shape_is_an_error() {
         let err = run("CONST robtarget p := [[1,2,3],[1,0,0,0],[0,0,0,0]];").unwrap_err();
-        assert!(err.message.starts_with("p: a robtarget has 4 parts"), "{}", err.message);
-        let err = run("CONST robtarget p := [[1,2,x],[1,0,0,0],[0,0,0,0],[0,0,0,0,0,0]];").unwrap_err();
+        assert!(
+            err.message.starts_with("p: a robtarget has 4 parts"),
+            "{}",
+            err.message
+        );
+        let err =
+            run("CONST robtarget p := [[1,2,x],[1,0,0,0],[0,0,0,0],[0,0,0,0,0,0]];").unwrap_err();
         assert_eq!(err.column, 28);
-        assert!(err.message.contains("trans: expected a number"), "{}", err.message);
-        let err = run("CONST robtarget p := [[1,2,3],[0,0,0,0],[0,0,0,0],[0,0,0,0,0,0]];").unwrap_err();
+        assert!(
+            err.message.contains("trans: expected a number"),
+            "{}",
+            err.message
+        );
+        let err =
+            run("CONST robtarget p := [[1,2,3],[0,0,0,0],[0,0,0,0],[0,0,0,0,0,0]];").unwrap_err();
         assert!(err.message.contains("zero length"), "{}", err.message);
         assert!(run("CONST robtarget p := [[1,2,3],[1,0,0,0]").is_err());
     }

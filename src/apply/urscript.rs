@@ -44,12 +44,18 @@ fn pose_literal(c: &mut Cursor<'_>) -> Result<[Field; 6], SyntaxError> {
             break;
         }
         if !c.eat(b',') {
-            return Err(c.error(format!("{what}: expected , or ] after it; a pose literal holds six numbers")));
+            return Err(c.error(format!(
+                "{what}: expected , or ] after it; a pose literal holds six numbers"
+            )));
         }
     }
     let n = fields.len();
     let fields: [Field; 6] = fields.try_into().map_err(|_| {
-        SyntaxError::at(c.src, open, format!("a pose p[...] holds 6 numbers, this one {n}"))
+        SyntaxError::at(
+            c.src,
+            open,
+            format!("a pose p[...] holds 6 numbers, this one {n}"),
+        )
     })?;
     Ok(fields)
 }
@@ -76,7 +82,10 @@ pub fn apply(src: &[u8], correction: &Correction) -> Result<Applied, SyntaxError
                 if word == b"p" && c.peek() == Some(b'[') {
                     if stack.iter().any(Open::is_relative) {
                         relative += 1;
-                        stack.push(Open { function: None, argument: 0 });
+                        stack.push(Open {
+                            function: None,
+                            argument: 0,
+                        });
                         c.pos += 1;
                     } else {
                         let fields = pose_literal(&mut c)?;
@@ -90,7 +99,10 @@ pub fn apply(src: &[u8], correction: &Correction) -> Result<Applied, SyntaxError
             }
             b'(' | b'[' => {
                 let function = if b == b'(' { last_word.take() } else { None };
-                stack.push(Open { function, argument: 0 });
+                stack.push(Open {
+                    function,
+                    argument: 0,
+                });
                 c.pos += 1;
             }
             b')' | b']' => {
@@ -149,8 +161,14 @@ mod tests {
         let applied = run(text).unwrap();
         assert_eq!(applied.poses, 2);
         let out = String::from_utf8(applied.output).unwrap();
-        assert!(out.contains("W1=p[.42630, -.1322, .2901, 0, 3.1416, 0]"), "{out}");
-        assert!(out.contains("pose_trans(p[.51000,0,.3,0,0,0], p[0,0,-.05,0,0,0])"), "{out}");
+        assert!(
+            out.contains("W1=p[.42630, -.1322, .2901, 0, 3.1416, 0]"),
+            "{out}"
+        );
+        assert!(
+            out.contains("pose_trans(p[.51000,0,.3,0,0,0], p[0,0,-.05,0,0,0])"),
+            "{out}"
+        );
         assert!(out.contains("set_tcp(p[0,0,0.15,0,0,0])"), "{out}");
         assert!(applied.warnings[0].starts_with("2 pose literal"));
     }

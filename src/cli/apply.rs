@@ -7,11 +7,13 @@ use teach_station::apply::{self, CalibrationResult, Correction, Format, PoseFram
 
 /// Arguments of `teach-station apply`.
 #[derive(Debug, Default, clap::Args)]
-#[command(after_help = "Formats by extension: .csv, .json, .dat (KUKA KRL), .mod (ABB RAPID), \
+#[command(
+    after_help = "Formats by extension: .csv, .json, .dat (KUKA KRL), .mod (ABB RAPID), \
     .ls (FANUC), .script/.urscript (UR).\n--frame base (default): poses in robot base coordinates, \
     corrected by base_correction.\n--frame part: poses in the nominal part (user) frame that will run \
     in an unchanged user frame, corrected by correction (nominal_T_measured). A program taught in \
-    the user frame needs no correction once the measured frame is uploaded.")]
+    the user frame needs no correction once the measured frame is uploaded."
+)]
 pub struct Args {
     /// The calibration result (`solve --json` output).
     #[arg(long, value_name = "RESULT.json")]

@@ -34,6 +34,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
     let register = args.register.unwrap_or(args.number);
     anyhow::ensure!(register >= 1, "--register must be 1 or more");
     let frame = CalibrationResult::load(&args.frame)?.measured_frame()?;
-    print!("{}", export_frame(&frame, controller, args.number, register));
+    print!(
+        "{}",
+        export_frame(&frame, controller, args.number, register)
+    );
     Ok(ExitCode::SUCCESS)
 }
