@@ -25,6 +25,18 @@ pub enum Convention {
 
 use Quantity::{Degree as Deg, Metre, Millimetre as Mm, Quaternion as Quat, Radian};
 
+/// `delta` applied to the position `v[..3]` and the fixed-axis angles `wpr` (degrees,
+/// `R = Rz(r)·Ry(p)·Rx(w)`): the new position and the new angles nearest to `wpr`.
+///
+/// The same product as `delta * pose::from_fanuc(..)`, on rotation matrices, without the
+/// round trip through a quaternion.
+fn moved_zyx(delta: &Isometry3<f64>, v: &[f64], wpr: [f64; 3]) -> ([f64; 3], [f64; 3]) {
+    let [w, p, r] = wpr.map(f64::to_radians);
+    let rotation = delta.rotation.to_rotation_matrix() * pose::from_zyx_angles(w, p, r);
+    let t = delta * Point3::new(v[0], v[1], v[2]);
+    ([t.x, t.y, t.z], nearest_zyx(&rotation, wpr))
+}
+
 impl Convention {
     /// What each number of a pose measures, in order.
     pub fn quantities(self) -> &'static [Quantity] {
@@ -51,18 +63,12 @@ impl Convention {
                 out[..3].copy_from_slice(&[p.x, p.y, p.z]);
             }
             Convention::Fanuc => {
-                let moved = delta * pose::from_fanuc([v[0], v[1], v[2], v[3], v[4], v[5]]);
-                let [w, p, r] =
-                    nearest_zyx(&moved.rotation.to_rotation_matrix(), [v[3], v[4], v[5]]);
-                let t = moved.translation.vector;
-                out[..6].copy_from_slice(&[t.x, t.y, t.z, w, p, r]);
+                let ([x, y, z], [w, p, r]) = moved_zyx(delta, v, [v[3], v[4], v[5]]);
+                out[..6].copy_from_slice(&[x, y, z, w, p, r]);
             }
             Convention::Kuka => {
-                let moved = delta * pose::from_kuka([v[0], v[1], v[2], v[3], v[4], v[5]]);
-                let [c, b, a] =
-                    nearest_zyx(&moved.rotation.to_rotation_matrix(), [v[5], v[4], v[3]]);
-                let t = moved.translation.vector;
-                out[..6].copy_from_slice(&[t.x, t.y, t.z, a, b, c]);
+                let ([x, y, z], [c, b, a]) = moved_zyx(delta, v, [v[5], v[4], v[3]]);
+                out[..6].copy_from_slice(&[x, y, z, a, b, c]);
             }
             Convention::Abb => {
                 let given = [v[0], v[1], v[2], v[3], v[4], v[5], v[6]];

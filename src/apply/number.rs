@@ -172,6 +172,7 @@ pub fn parse_number(text: &[u8]) -> Option<Number> {
 
 /// `value * 10^decimals` rounded to an integer, when that is certainly what the decimal
 /// expansion of `value` rounds to (`None` near a half-way point or for large values).
+#[inline]
 fn scaled_round(value: f64, decimals: u8) -> Option<i64> {
     let scale = *POW10.get(usize::from(decimals))?;
     let s = value * scale;
@@ -179,11 +180,18 @@ fn scaled_round(value: f64, decimals: u8) -> Option<i64> {
     if s.is_nan() || s.abs() >= 2_147_483_648.0 {
         return None;
     }
-    let frac = (s - s.trunc()).abs();
-    if (frac - 0.5).abs() < 1.0 / 1_048_576.0 {
+    let truncated = s as i64;
+    let frac = s - truncated as f64;
+    if (frac.abs() - 0.5).abs() < 1.0 / 1_048_576.0 {
         return None;
     }
-    Some(s.round() as i64)
+    Some(if frac > 0.5 {
+        truncated + 1
+    } else if frac < -0.5 {
+        truncated - 1
+    } else {
+        truncated
+    })
 }
 
 /// Appends `value` with `decimals` digits after the point, as `format!("{:.*}")` prints it,
@@ -247,19 +255,10 @@ impl Number {
         }
     }
 
-    /// Whether `value` prints as this number with `decimals` (at least this number's own).
-    pub fn prints_as(&self, value: f64, decimals: u8) -> bool {
+    /// This number's digits at `decimals` (at least its own) as an integer, if known exactly.
+    fn scaled_at(&self, decimals: u8) -> Option<i64> {
         let extra = u32::from(decimals.saturating_sub(self.style.decimals));
-        let old = self
-            .scaled
-            .and_then(|s| s.checked_mul(10i64.checked_pow(extra)?));
-        if let (Some(old), Some(new)) = (old, scaled_round(value, decimals)) {
-            return old == new;
-        }
-        let (mut a, mut b) = (Vec::new(), Vec::new());
-        write_fixed(&mut a, self.value, decimals, true);
-        write_fixed(&mut b, value, decimals, true);
-        a == b
+        self.scaled?.checked_mul(10i64.checked_pow(extra)?)
     }
 
     /// Appends the text for `value` in place of this number, whose text was `original`.
@@ -267,14 +266,32 @@ impl Number {
     /// `value` is printed with this number's decimals, at least `quantity`'s, right-aligned
     /// to the original width when the number was aligned; `original` is kept when it reads
     /// the same at that precision.
+    #[inline]
     pub fn rewrite(&self, out: &mut Vec<u8>, original: &[u8], value: f64, quantity: Quantity) {
         let decimals = self.style.decimals.max(quantity.min_decimals());
-        if self.prints_as(value, decimals) {
-            out.extend_from_slice(original);
-            return;
-        }
         let start = out.len();
-        write_fixed(out, value, decimals, self.style.leading_zero);
+        let old = self
+            .scaled_at(decimals)
+            .or_else(|| scaled_round(self.value, decimals));
+        match (scaled_round(value, decimals), old) {
+            (Some(new), Some(old)) if new == old => {
+                out.extend_from_slice(original);
+                return;
+            }
+            (Some(new), _) => write_scaled(out, new, decimals, self.style.leading_zero),
+            (None, _) => {
+                let mut before = Vec::new();
+                write_slow(&mut before, self.value, decimals, true);
+                write_slow(out, value, decimals, true);
+                if out[start..] == before[..] {
+                    out.truncate(start);
+                    out.extend_from_slice(original);
+                    return;
+                }
+                out.truncate(start);
+                write_slow(out, value, decimals, self.style.leading_zero);
+            }
+        }
         let width = usize::from(self.style.width);
         if width > 0 {
             let len = out.len() - start;

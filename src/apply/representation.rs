@@ -17,14 +17,28 @@ const HALF_TURN_TOLERANCE: f64 = 1e-9;
 /// Below this `cos(p)` the angles are at gimbal lock and the split of `w` and `r` is free.
 const GIMBAL_LOCK_COS: f64 = 1e-10;
 
+/// `a` wrapped into `[-180, 180)` degrees.
+#[inline]
+fn wrap(a: f64) -> f64 {
+    if (-180.0..180.0).contains(&a) {
+        a
+    } else if (-540.0..-180.0).contains(&a) {
+        a + 360.0
+    } else if (180.0..540.0).contains(&a) {
+        a - 360.0
+    } else {
+        (a + 180.0).rem_euclid(360.0) - 180.0
+    }
+}
+
 /// `a − b` in degrees, wrapped into `[-180, 180)`.
 fn angle_difference(a: f64, b: f64) -> f64 {
-    (a - b + 180.0).rem_euclid(360.0) - 180.0
+    wrap(a - b)
 }
 
 /// `a` wrapped into `(-180, 180]`, written `-180` rather than `180` when `reference` is negative.
 fn wrap_toward(a: f64, reference: f64) -> f64 {
-    let wrapped = -((-a + 180.0).rem_euclid(360.0) - 180.0);
+    let wrapped = -wrap(-a);
     if (wrapped.abs() - 180.0).abs() < HALF_TURN_TOLERANCE {
         if reference < 0.0 { -180.0 } else { 180.0 }
     } else {
@@ -37,7 +51,9 @@ fn wrap_toward(a: f64, reference: f64) -> f64 {
 pub fn nearest_zyx(rotation: &Rotation3<f64>, reference: [f64; 3]) -> [f64; 3] {
     let (w, p, r) = pose::zyx_angles(rotation);
     let [w, p, r] = [w.to_degrees(), p.to_degrees(), r.to_degrees()];
-    let candidates = if p.to_radians().cos().abs() < GIMBAL_LOCK_COS {
+    let m = rotation.matrix();
+    let cos_pitch = (m[(0, 0)] * m[(0, 0)] + m[(1, 0)] * m[(1, 0)]).sqrt();
+    let candidates = if cos_pitch < GIMBAL_LOCK_COS {
         // Keep the reference's r; w takes the rest of the rotation about the vertical.
         let yaw = reference[2].to_radians();
         let rest = Rotation3::from_axis_angle(&Vector3::z_axis(), -yaw) * rotation;
