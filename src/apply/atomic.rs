@@ -15,16 +15,30 @@ fn temporary_path(out: &Path) -> PathBuf {
 /// Writes `bytes` to `out`: to a temporary file in the same directory, synced, then renamed
 /// over `out`. On any error the temporary file is removed and `out` is left as it was.
 pub fn write_atomically(out: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    write_atomically_with(out, |w| w.write_all(bytes), |e| e)
+}
+
+/// Creates the temporary file next to `out`, lets `write` fill it, then syncs it and
+/// renames it over `out`. When `write` or any step fails, the temporary file is removed and
+/// `out` is left as it was; `write`'s error is returned, or the step's from `io_error`.
+pub fn write_atomically_with<T, E>(
+    out: &Path,
+    write: impl FnOnce(&mut std::io::BufWriter<std::fs::File>) -> Result<T, E>,
+    io_error: impl Fn(std::io::Error) -> E,
+) -> Result<T, E> {
     if out.is_dir() {
-        return Err(std::io::Error::other("is a directory"));
+        return Err(io_error(std::io::Error::other("is a directory")));
     }
     let tmp = temporary_path(out);
     let result = (|| {
-        let mut file = std::fs::File::create(&tmp)?;
-        file.write_all(bytes)?;
-        file.sync_all()?;
+        let file = std::fs::File::create(&tmp).map_err(&io_error)?;
+        let mut writer = std::io::BufWriter::with_capacity(1 << 16, file);
+        let value = write(&mut writer)?;
+        let file = writer.into_inner().map_err(|e| io_error(e.into_error()))?;
+        file.sync_all().map_err(&io_error)?;
         drop(file);
-        std::fs::rename(&tmp, out)
+        std::fs::rename(&tmp, out).map_err(&io_error)?;
+        Ok(value)
     })();
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);

@@ -52,7 +52,7 @@ pub mod urscript;
 
 use std::path::Path;
 
-pub use atomic::write_atomically;
+pub use atomic::{write_atomically, write_atomically_with};
 pub use convention::Convention;
 pub use correction::{Correction, PoseFrame};
 pub use error::{ApplyError, SyntaxError};
@@ -189,10 +189,42 @@ pub fn apply_file(
         Some(f) => f,
         None => Format::from_path(input)?,
     };
-    let text = std::fs::read(input).map_err(|source| ApplyError::Read {
+    let read_error = |source| ApplyError::Read {
         path: input.to_path_buf(),
         source,
-    })?;
+    };
+    let write_error = |source| ApplyError::Write {
+        path: output.to_path_buf(),
+        source,
+    };
+    let no_poses = || ApplyError::NoPoses {
+        path: input.to_path_buf(),
+        looked_for: format.looked_for(),
+    };
+    if format == Format::Csv {
+        // Streamed: a path of millions of rows never sits in memory whole.
+        let file = std::fs::File::open(input).map_err(read_error)?;
+        let poses = write_atomically_with(
+            output,
+            |w| match csv::apply_stream(file, w, correction) {
+                Ok(0) => Err(no_poses()),
+                Ok(poses) => Ok(poses),
+                Err(csv::StreamError::Read(e)) => Err(read_error(e)),
+                Err(csv::StreamError::Write(e)) => Err(write_error(e)),
+                Err(csv::StreamError::Syntax(error)) => Err(ApplyError::Syntax {
+                    path: input.to_path_buf(),
+                    error,
+                }),
+            },
+            write_error,
+        )?;
+        return Ok(Report {
+            format,
+            poses,
+            warnings: Vec::new(),
+        });
+    }
+    let text = std::fs::read(input).map_err(read_error)?;
     let applied = format
         .apply(&text, correction)
         .map_err(|error| ApplyError::Syntax {
@@ -200,15 +232,9 @@ pub fn apply_file(
             error,
         })?;
     if applied.poses == 0 {
-        return Err(ApplyError::NoPoses {
-            path: input.to_path_buf(),
-            looked_for: format.looked_for(),
-        });
+        return Err(no_poses());
     }
-    write_atomically(output, &applied.output).map_err(|source| ApplyError::Write {
-        path: output.to_path_buf(),
-        source,
-    })?;
+    write_atomically(output, &applied.output).map_err(write_error)?;
     Ok(Report {
         format,
         poses: applied.poses,

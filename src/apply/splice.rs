@@ -26,9 +26,14 @@ pub struct Splice<'a> {
 impl<'a> Splice<'a> {
     /// Starts the output of `src`.
     pub fn new(src: &'a [u8]) -> Self {
+        Self::with_output(src, Vec::with_capacity(src.len() + src.len() / 8 + 64))
+    }
+
+    /// Starts the output of `src` at the end of `out` (a buffer reused from chunk to chunk).
+    pub fn with_output(src: &'a [u8], out: Vec<u8>) -> Self {
         Self {
             src,
-            out: Vec::with_capacity(src.len() + src.len() / 8 + 64),
+            out,
             copied_to: 0,
         }
     }
