@@ -110,7 +110,9 @@ impl Convention {
             .map_err(|message| SyntaxError::at(splice.src(), fields[0].span.start, message))?;
         let mut order = [0, 1, 2, 3, 4, 5, 6];
         let order = &mut order[..n];
-        order.sort_unstable_by_key(|&i| fields[i].span.start);
+        if !order.is_sorted_by_key(|&i| fields[i].span.start) {
+            order.sort_unstable_by_key(|&i| fields[i].span.start);
+        }
         let quantities = self.quantities();
         for &i in order.iter() {
             splice.replace(&fields[i], new[i], quantities[i]);

@@ -11,8 +11,6 @@
 use memchr::memchr;
 
 use super::convention::Convention;
-use std::io::{Read, Write};
-
 use super::number::{Number, NumberStyle, parse_number};
 use super::splice::{Field, Splice};
 use super::{Applied, Correction, SyntaxError};
@@ -81,7 +79,7 @@ fn field_text(src: &[u8], mut start: usize, mut end: usize) -> (usize, usize) {
 }
 
 /// The header: the separator and, for each pose column present, its index.
-struct Header {
+pub(super) struct Header {
     sep: u8,
     convention: Convention,
     /// For each column index up to the last pose column: which pose value it holds.
@@ -213,17 +211,16 @@ fn read_row(
     Ok(())
 }
 
-/// The state of a CSV path read in pieces of whole lines.
-struct Rows {
-    header: Option<Header>,
+/// Reads the data rows of a CSV path, given its header; one per thread.
+pub(super) struct Rows<'h> {
+    header: &'h Header,
     fields: [Field; 6],
-    poses: usize,
-    /// Lines in the pieces already read, to give errors their line in the whole file.
-    lines_before: usize,
+    /// Poses corrected so far.
+    pub poses: usize,
 }
 
-impl Rows {
-    fn new() -> Self {
+impl<'h> Rows<'h> {
+    pub(super) fn new(header: &'h Header) -> Self {
         let blank = Field {
             span: 0..0,
             number: Number::new(
@@ -236,53 +233,30 @@ impl Rows {
             ),
         };
         Self {
-            header: None,
+            header,
             fields: std::array::from_fn(|_| blank.clone()),
             poses: 0,
-            lines_before: 0,
         }
     }
 
-    /// Rewrites `src`, whole lines that continue the ones fed before, onto the end of `out`.
-    fn feed(
-        &mut self,
-        src: &[u8],
-        correction: &Correction,
-        out: Vec<u8>,
-    ) -> Result<Vec<u8>, SyntaxError> {
-        let lines_before = self.lines_before;
-        let result = self.rows(src, correction, out);
-        self.lines_before += memchr::memchr_iter(b'\n', src).count();
-        result.map_err(|mut e| {
-            e.line += lines_before;
-            e
-        })
-    }
-
-    fn rows(
+    /// Rewrites `src`, whole data lines, onto the end of `out`. Errors count lines from the
+    /// start of `src`.
+    pub(super) fn feed(
         &mut self,
         src: &[u8],
         correction: &Correction,
         out: Vec<u8>,
     ) -> Result<Vec<u8>, SyntaxError> {
         let mut splice = Splice::with_output(src, out);
+        let convention = self.header.convention;
+        let n = convention.count();
         let mut pos = 0;
         while pos < src.len() {
             let (end, next) = line_at(src, pos);
             if !is_passive(&src[pos..end]) {
-                match &self.header {
-                    None => self.header = Some(read_header(src, pos, end)?),
-                    Some(header) => {
-                        read_row(src, pos, end, header, &mut self.fields)?;
-                        let n = header.convention.count();
-                        header.convention.correct(
-                            &self.fields[..n],
-                            &correction.delta,
-                            &mut splice,
-                        )?;
-                        self.poses += 1;
-                    }
-                }
+                read_row(src, pos, end, self.header, &mut self.fields)?;
+                convention.correct(&self.fields[..n], &correction.delta, &mut splice)?;
+                self.poses += 1;
             }
             pos = next;
         }
@@ -290,72 +264,53 @@ impl Rows {
     }
 }
 
+/// The header of the path and the offset of the line after it, if `src` has one; the lines
+/// before it are blank or comments.
+pub(super) fn find_header(src: &[u8]) -> Result<Option<(Header, usize)>, SyntaxError> {
+    let mut pos = 0;
+    while pos < src.len() {
+        let (end, next) = line_at(src, pos);
+        if !is_passive(&src[pos..end]) {
+            return Ok(Some((read_header(src, pos, end)?, next)));
+        }
+        pos = next;
+    }
+    Ok(None)
+}
+
+/// `error`, found in a piece of text that starts after `lines` lines of the whole.
+pub(super) fn after_lines(mut error: SyntaxError, lines: usize) -> SyntaxError {
+    error.line += lines;
+    error
+}
+
 /// Corrects every row of a CSV path.
 pub fn apply(src: &[u8], correction: &Correction) -> Result<Applied, SyntaxError> {
-    let mut rows = Rows::new();
-    let out = Vec::with_capacity(src.len() + src.len() / 8 + 64);
-    let output = rows.feed(src, correction, out)?;
+    let Some((header, start)) = find_header(src)? else {
+        return Ok(Applied {
+            output: src.to_vec(),
+            poses: 0,
+            warnings: Vec::new(),
+        });
+    };
+    let mut output = Vec::with_capacity(src.len() + src.len() / 8 + 64);
+    output.extend_from_slice(&src[..start]);
+    let lines = memchr::memchr_iter(b'\n', &src[..start]).count();
+    let mut chunks = super::csv_stream::Parallel::new(&header);
+    let poses = chunks.feed(&src[start..], lines, correction, |piece| {
+        output.extend_from_slice(piece);
+        Ok(())
+    });
+    let poses = match poses {
+        Ok(poses) => poses,
+        Err(super::csv_stream::StreamError::Syntax(e)) => return Err(e),
+        Err(e) => unreachable!("writing to memory does not fail: {e:?}"),
+    };
     Ok(Applied {
         output,
-        poses: rows.poses,
+        poses,
         warnings: Vec::new(),
     })
-}
-
-/// Bytes read at a time when streaming.
-const CHUNK: usize = 1 << 20;
-
-/// Why streaming a CSV path stopped.
-#[derive(Debug)]
-pub enum StreamError {
-    /// Reading the input failed.
-    Read(std::io::Error),
-    /// Writing the output failed.
-    Write(std::io::Error),
-    /// A row could not be read.
-    Syntax(SyntaxError),
-}
-
-/// Corrects every row of the CSV path read from `input`, writing it to `output` as it goes,
-/// a megabyte at a time; returns how many poses were corrected.
-pub fn apply_stream(
-    mut input: impl Read,
-    mut output: impl Write,
-    correction: &Correction,
-) -> Result<usize, StreamError> {
-    let mut rows = Rows::new();
-    let mut buffer = vec![0u8; CHUNK];
-    let mut out = Vec::with_capacity(CHUNK + CHUNK / 4);
-    let mut filled = 0;
-    loop {
-        if filled == buffer.len() {
-            buffer.resize(buffer.len() * 2, 0);
-        }
-        let n = match input.read(&mut buffer[filled..]) {
-            Ok(n) => n,
-            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
-            Err(e) => return Err(StreamError::Read(e)),
-        };
-        filled += n;
-        let complete = if n == 0 {
-            filled
-        } else {
-            match memchr::memrchr(b'\n', &buffer[..filled]) {
-                Some(i) => i + 1,
-                None => continue,
-            }
-        };
-        out.clear();
-        out = rows
-            .feed(&buffer[..complete], correction, out)
-            .map_err(StreamError::Syntax)?;
-        output.write_all(&out).map_err(StreamError::Write)?;
-        buffer.copy_within(complete..filled, 0);
-        filled -= complete;
-        if n == 0 {
-            return Ok(rows.poses);
-        }
-    }
 }
 
 #[cfg(test)]
@@ -401,33 +356,5 @@ mod tests {
         assert!(err.message.contains("not all three"), "{}", err.message);
         assert_eq!(apply(b"x,y,z\n", &c).unwrap().poses, 0);
         assert_eq!(apply(b"", &c).unwrap().poses, 0);
-    }
-
-    #[test]
-    fn streaming_in_small_pieces_gives_the_same_text_and_line_numbers() {
-        struct Trickle<'a>(&'a [u8]);
-        impl Read for Trickle<'_> {
-            fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
-                let n = buf.len().min(7).min(self.0.len());
-                buf[..n].copy_from_slice(&self.0[..n]);
-                self.0 = &self.0[n..];
-                Ok(n)
-            }
-        }
-        let mut text = String::from("# path\nx,y,z,w,p,r\n");
-        for i in 0..3000 {
-            text.push_str(&format!("{i}.5,2.25,3,0,0,{}\r\n", i % 180));
-        }
-        text.push_str("9,9,9,0,0,0");
-        let c = shift(0.5);
-        let mut streamed = Vec::new();
-        let poses = apply_stream(Trickle(text.as_bytes()), &mut streamed, &c).unwrap();
-        assert_eq!(poses, 3001);
-        assert_eq!(streamed, apply(text.as_bytes(), &c).unwrap().output);
-        let bad = text.replace("2999.5,", "2999.5,x");
-        match apply_stream(bad.as_bytes(), std::io::sink(), &c) {
-            Err(StreamError::Syntax(e)) => assert_eq!((e.line, e.column), (3002, 8)),
-            other => panic!("{other:?}"),
-        }
     }
 }

@@ -37,6 +37,7 @@ mod atomic;
 mod convention;
 mod correction;
 pub mod csv;
+pub mod csv_stream;
 mod error;
 pub mod export;
 pub mod fanuc_ls;
@@ -206,12 +207,12 @@ pub fn apply_file(
         let file = std::fs::File::open(input).map_err(read_error)?;
         let poses = write_atomically_with(
             output,
-            |w| match csv::apply_stream(file, w, correction) {
+            |w| match csv_stream::apply_stream(file, w, correction) {
                 Ok(0) => Err(no_poses()),
                 Ok(poses) => Ok(poses),
-                Err(csv::StreamError::Read(e)) => Err(read_error(e)),
-                Err(csv::StreamError::Write(e)) => Err(write_error(e)),
-                Err(csv::StreamError::Syntax(error)) => Err(ApplyError::Syntax {
+                Err(csv_stream::StreamError::Read(e)) => Err(read_error(e)),
+                Err(csv_stream::StreamError::Write(e)) => Err(write_error(e)),
+                Err(csv_stream::StreamError::Syntax(error)) => Err(ApplyError::Syntax {
                     path: input.to_path_buf(),
                     error,
                 }),

@@ -49,8 +49,15 @@ impl<'a> Splice<'a> {
             field.span.start >= self.copied_to,
             "replacements out of order"
         );
-        self.out
-            .extend_from_slice(&self.src[self.copied_to..field.span.start]);
+        let gap = &self.src[self.copied_to..field.span.start];
+        if gap.len() <= 8 {
+            // Mostly a separator: pushing beats a call to memcpy.
+            for &b in gap {
+                self.out.push(b);
+            }
+        } else {
+            self.out.extend_from_slice(gap);
+        }
         field.number.rewrite(
             &mut self.out,
             &self.src[field.span.clone()],
