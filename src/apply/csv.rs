@@ -79,7 +79,7 @@ fn field_text(src: &[u8], mut start: usize, mut end: usize) -> (usize, usize) {
 }
 
 /// The header: the separator and, for each pose column present, its index.
-pub(super) struct Header {
+pub struct Header {
     sep: u8,
     convention: Convention,
     /// For each column index up to the last pose column: which pose value it holds.
@@ -212,15 +212,18 @@ fn read_row(
 }
 
 /// Reads the data rows of a CSV path, given its header; one per thread.
-pub(super) struct Rows<'h> {
+pub struct Rows<'h> {
     header: &'h Header,
     fields: [Field; 6],
     /// Poses corrected so far.
     pub poses: usize,
+    /// Line ends read so far.
+    pub lines: usize,
 }
 
 impl<'h> Rows<'h> {
-    pub(super) fn new(header: &'h Header) -> Self {
+    /// A reader of the rows under `header`.
+    pub fn new(header: &'h Header) -> Self {
         let blank = Field {
             span: 0..0,
             number: Number::new(
@@ -236,12 +239,13 @@ impl<'h> Rows<'h> {
             header,
             fields: std::array::from_fn(|_| blank.clone()),
             poses: 0,
+            lines: 0,
         }
     }
 
     /// Rewrites `src`, whole data lines, onto the end of `out`. Errors count lines from the
     /// start of `src`.
-    pub(super) fn feed(
+    pub fn feed(
         &mut self,
         src: &[u8],
         correction: &Correction,
@@ -258,6 +262,7 @@ impl<'h> Rows<'h> {
                 convention.correct(&self.fields[..n], &correction.delta, &mut splice)?;
                 self.poses += 1;
             }
+            self.lines += usize::from(src[next - 1] == b'\n');
             pos = next;
         }
         Ok(splice.finish())
@@ -266,7 +271,7 @@ impl<'h> Rows<'h> {
 
 /// The header of the path and the offset of the line after it, if `src` has one; the lines
 /// before it are blank or comments.
-pub(super) fn find_header(src: &[u8]) -> Result<Option<(Header, usize)>, SyntaxError> {
+pub fn find_header(src: &[u8]) -> Result<Option<(Header, usize)>, SyntaxError> {
     let mut pos = 0;
     while pos < src.len() {
         let (end, next) = line_at(src, pos);
@@ -279,7 +284,7 @@ pub(super) fn find_header(src: &[u8]) -> Result<Option<(Header, usize)>, SyntaxE
 }
 
 /// `error`, found in a piece of text that starts after `lines` lines of the whole.
-pub(super) fn after_lines(mut error: SyntaxError, lines: usize) -> SyntaxError {
+pub fn after_lines(mut error: SyntaxError, lines: usize) -> SyntaxError {
     error.line += lines;
     error
 }
@@ -296,8 +301,8 @@ pub fn apply(src: &[u8], correction: &Correction) -> Result<Applied, SyntaxError
     let mut output = Vec::with_capacity(src.len() + src.len() / 8 + 64);
     output.extend_from_slice(&src[..start]);
     let lines = memchr::memchr_iter(b'\n', &src[..start]).count();
-    let mut chunks = super::csv_stream::Parallel::new(&header);
-    let poses = chunks.feed(&src[start..], lines, correction, |piece| {
+    let mut chunks = super::csv_stream::Parallel::new(&header, lines);
+    let poses = chunks.feed(&src[start..], correction, |piece| {
         output.extend_from_slice(piece);
         Ok(())
     });

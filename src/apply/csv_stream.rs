@@ -48,11 +48,13 @@ fn split_lines(src: &[u8], parts: usize) -> Vec<&[u8]> {
 /// Corrects data rows with one [`Rows`] per thread, reusing its output buffer.
 pub struct Parallel<'h> {
     workers: Vec<(Rows<'h>, Vec<u8>)>,
+    /// Lines of the file before the next piece.
+    lines: usize,
 }
 
 impl<'h> Parallel<'h> {
-    /// Workers for the rows under `header`, one per core.
-    pub fn new(header: &'h Header) -> Self {
+    /// Workers for the rows under `header`, one per core, from line `lines + 1` on.
+    pub fn new(header: &'h Header, lines: usize) -> Self {
         let threads = std::thread::available_parallelism()
             .map_or(1, |n| n.get())
             .clamp(1, MAX_THREADS);
@@ -60,15 +62,15 @@ impl<'h> Parallel<'h> {
             workers: (0..threads)
                 .map(|_| (Rows::new(header), Vec::new()))
                 .collect(),
+            lines,
         }
     }
 
-    /// Corrects `src` (whole data lines, after `lines_before` lines of the file) and hands
-    /// the corrected text to `write`, in order. Returns the poses corrected so far.
+    /// Corrects `src` (the next whole data lines of the file) and hands the corrected text
+    /// to `write`, in order. Returns the poses corrected so far.
     pub fn feed(
         &mut self,
         src: &[u8],
-        lines_before: usize,
         correction: &Correction,
         mut write: impl FnMut(&[u8]) -> std::io::Result<()>,
     ) -> Result<usize, StreamError> {
@@ -79,6 +81,7 @@ impl<'h> Parallel<'h> {
         };
         let pieces = split_lines(src, parts);
         let workers = &mut self.workers[..pieces.len()];
+        let lines_before: Vec<usize> = workers.iter().map(|(rows, _)| rows.lines).collect();
         let results: Vec<Result<Vec<u8>, SyntaxError>> = if pieces.len() == 1 {
             let (rows, out) = &mut workers[0];
             let mut buffer = std::mem::take(out);
@@ -104,11 +107,15 @@ impl<'h> Parallel<'h> {
                     .collect()
             })
         };
-        let mut lines = lines_before;
-        for ((piece, result), (_, out)) in pieces.iter().zip(results).zip(workers.iter_mut()) {
+        for ((result, (rows, out)), before) in results
+            .into_iter()
+            .zip(workers.iter_mut())
+            .zip(lines_before)
+        {
+            let lines = self.lines;
             let text = result.map_err(|e| StreamError::Syntax(after_lines(e, lines)))?;
             write(&text).map_err(StreamError::Write)?;
-            lines += memchr::memchr_iter(b'\n', piece).count();
+            self.lines += rows.lines - before;
             *out = text;
         }
         Ok(self.workers.iter().map(|(rows, _)| rows.poses).sum())
@@ -190,15 +197,11 @@ pub fn apply_stream(
             break (header, range.start + after..range.end);
         }
     };
-    let mut parallel = Parallel::new(&header);
+    let mut parallel = Parallel::new(&header, lines_before);
     let mut range = rest;
-    let mut poses = 0;
     loop {
         let piece = &lines.buffer[range];
-        poses = parallel.feed(piece, lines_before, correction, |text| {
-            output.write_all(text)
-        })?;
-        lines_before += count(piece);
+        let poses = parallel.feed(piece, correction, |text| output.write_all(text))?;
         range = lines.next().map_err(StreamError::Read)?;
         if range.is_empty() {
             return Ok(poses);

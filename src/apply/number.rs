@@ -205,27 +205,35 @@ pub fn write_fixed(out: &mut Vec<u8>, value: f64, decimals: u8, leading_zero: bo
 
 /// Appends the integer `n` as a number with `decimals` of its digits after the point.
 fn write_scaled(out: &mut Vec<u8>, n: i64, decimals: u8, leading_zero: bool) {
-    if n < 0 {
-        out.push(b'-');
-    }
     let mut buffer = itoa::Buffer::new();
     let digits = buffer.format(n.unsigned_abs()).as_bytes();
     let d = usize::from(decimals);
+    // Built on the stack, appended with one copy: sign, integer part, point, decimals.
+    let mut text = [b'0'; 48];
+    let mut len = 0;
+    if n < 0 {
+        text[0] = b'-';
+        len = 1;
+    }
     if d == 0 {
-        out.extend_from_slice(digits);
+        text[len..len + digits.len()].copy_from_slice(digits);
+        len += digits.len();
     } else if digits.len() <= d {
-        if leading_zero {
-            out.push(b'0');
-        }
-        out.push(b'.');
-        out.extend(std::iter::repeat_n(b'0', d - digits.len()));
-        out.extend_from_slice(digits);
+        len += usize::from(leading_zero);
+        text[len] = b'.';
+        len += 1 + d - digits.len();
+        text[len..len + digits.len()].copy_from_slice(digits);
+        len += digits.len();
     } else {
         let (int, frac) = digits.split_at(digits.len() - d);
-        out.extend_from_slice(int);
-        out.push(b'.');
-        out.extend_from_slice(frac);
+        text[len..len + int.len()].copy_from_slice(int);
+        len += int.len();
+        text[len] = b'.';
+        len += 1;
+        text[len..len + frac.len()].copy_from_slice(frac);
+        len += frac.len();
     }
+    out.extend_from_slice(&text[..len]);
 }
 
 /// The standard library's fixed notation, cleaned as [`write_fixed`] promises.
