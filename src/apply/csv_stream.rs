@@ -67,13 +67,32 @@ impl<'h> Parallel<'h> {
     }
 
     /// Corrects `src` (the next whole data lines of the file) and hands the corrected text
-    /// to `write`, in order. Returns the poses corrected so far.
+    /// to `write`, in order, a piece of about [`CHUNK`] bytes at a time. Returns the poses
+    /// corrected so far.
     pub fn feed(
         &mut self,
         src: &[u8],
         correction: &Correction,
         mut write: impl FnMut(&[u8]) -> std::io::Result<()>,
     ) -> Result<usize, StreamError> {
+        let mut start = 0;
+        while start < src.len() {
+            let end = match memchr::memchr(b'\n', &src[(start + CHUNK).min(src.len())..]) {
+                Some(i) => (start + CHUNK + i + 1).min(src.len()),
+                None => src.len(),
+            };
+            self.feed_piece(&src[start..end], correction, &mut write)?;
+            start = end;
+        }
+        Ok(self.workers.iter().map(|(rows, _)| rows.poses).sum())
+    }
+
+    fn feed_piece(
+        &mut self,
+        src: &[u8],
+        correction: &Correction,
+        write: &mut impl FnMut(&[u8]) -> std::io::Result<()>,
+    ) -> Result<(), StreamError> {
         let parts = if src.len() < MIN_PARALLEL {
             1
         } else {
@@ -118,7 +137,7 @@ impl<'h> Parallel<'h> {
             self.lines += rows.lines - before;
             *out = text;
         }
-        Ok(self.workers.iter().map(|(rows, _)| rows.poses).sum())
+        Ok(())
     }
 }
 
