@@ -8,7 +8,7 @@
 //!
 //! Reading takes the exact fast path of Clinger (an integer mantissa below 2^53 divided by an
 //! exact power of ten is correctly rounded); anything else goes to the standard library.
-//! Writing scales by 10^decimals and prints the integer with `itoa`; a value within rounding
+//! Writing scales by 10^decimals and prints the integer digit by digit; a value within rounding
 //! of a half-way point goes to `format!`, so the text is always the standard library's.
 
 use std::io::Write as _;
@@ -203,38 +203,83 @@ pub fn write_fixed(out: &mut Vec<u8>, value: f64, decimals: u8, leading_zero: bo
     }
 }
 
-/// Appends the integer `n` as a number with `decimals` of its digits after the point.
-fn write_scaled(out: &mut Vec<u8>, n: i64, decimals: u8, leading_zero: bool) {
-    let mut buffer = itoa::Buffer::new();
-    let digits = buffer.format(n.unsigned_abs()).as_bytes();
-    let d = usize::from(decimals);
-    // Built on the stack, appended with one copy: sign, integer part, point, decimals.
-    let mut text = [b'0'; 48];
-    let mut len = 0;
-    if n < 0 {
-        text[0] = b'-';
-        len = 1;
-    }
-    if d == 0 {
-        text[len..len + digits.len()].copy_from_slice(digits);
-        len += digits.len();
-    } else if digits.len() <= d {
-        len += usize::from(leading_zero);
-        text[len] = b'.';
-        len += 1 + d - digits.len();
-        text[len..len + digits.len()].copy_from_slice(digits);
-        len += digits.len();
-    } else {
-        let (int, frac) = digits.split_at(digits.len() - d);
-        text[len..len + int.len()].copy_from_slice(int);
-        len += int.len();
-        text[len] = b'.';
-        len += 1;
-        text[len..len + frac.len()].copy_from_slice(frac);
-        len += frac.len();
-    }
-    out.extend_from_slice(&text[..len]);
+/// Room for one number on the fast path: sign, 10 digits, point, 17 decimals.
+const SHORT: usize = 32;
+
+/// Appends `bytes` (at most [`SHORT`]) with one copy of fixed size, which compiles to a few
+/// vector moves instead of a call to `memcpy`.
+#[inline]
+fn append_short(out: &mut Vec<u8>, bytes: &[u8; SHORT], len: usize) {
+    out.extend_from_slice(bytes);
+    out.truncate(out.len() - (SHORT - len));
 }
+
+/// The two-digit numbers 00 to 99, for printing two digits at a time.
+const PAIRS: &[u8; 200] = b"0001020304050607080910111213141516171819\
+    2021222324252627282930313233343536373839404142434445464748495051525354555657585960616263646566676869\
+    707172737475767778798081828384858687888990919293949596979899";
+
+/// Writes the last `count` decimal digits of `v` (zero-padded) into `text`, ending at `end`.
+#[inline]
+fn put_digits(text: &mut [u8; SHORT], mut end: usize, mut v: u32, mut count: usize) {
+    while count >= 2 {
+        let pair = (v % 100) as usize * 2;
+        v /= 100;
+        text[end - 2..end].copy_from_slice(&PAIRS[pair..pair + 2]);
+        end -= 2;
+        count -= 2;
+    }
+    if count == 1 {
+        text[end - 1] = b'0' + (v % 10) as u8;
+    }
+}
+
+/// Appends the integer `n` as a number with `decimals` of its digits after the point.
+///
+/// `|n| < 2^31` and `decimals <= 17` (what [`scaled_round`] hands out), so it fits [`SHORT`].
+fn write_scaled(out: &mut Vec<u8>, n: i64, decimals: u8, leading_zero: bool) {
+    let d = usize::from(decimals);
+    let magnitude = u32::try_from(n.unsigned_abs()).unwrap_or(u32::MAX);
+    let digits = magnitude.checked_ilog10().map_or(1, |l| l as usize + 1);
+    let int_len = if d == 0 {
+        digits
+    } else {
+        digits.saturating_sub(d).max(usize::from(leading_zero))
+    };
+    let sign = usize::from(n < 0);
+    let mut text = [b'0'; SHORT];
+    text[0] = b'-';
+    let len = if d == 0 {
+        put_digits(&mut text, sign + digits, magnitude, digits);
+        sign + digits
+    } else {
+        let len = sign + int_len + 1 + d;
+        // Up to 9 decimals the fraction is a u32 remainder; beyond, |n| < 10^d already.
+        let (int, frac) = match POW10_U32.get(d) {
+            Some(&scale) => (magnitude / scale, magnitude % scale),
+            None => (0, magnitude),
+        };
+        put_digits(&mut text, len, frac, d.min(10));
+        text[sign + int_len] = b'.';
+        put_digits(&mut text, sign + int_len, int, int_len);
+        len
+    };
+    append_short(out, &text, len);
+}
+
+/// Powers of ten that fit a `u32`.
+const POW10_U32: [u32; 10] = [
+    1,
+    10,
+    100,
+    1_000,
+    10_000,
+    100_000,
+    1_000_000,
+    10_000_000,
+    100_000_000,
+    1_000_000_000,
+];
 
 /// The standard library's fixed notation, cleaned as [`write_fixed`] promises.
 fn write_slow(out: &mut Vec<u8>, value: f64, decimals: u8, leading_zero: bool) {

@@ -23,6 +23,23 @@ pub struct Splice<'a> {
     copied_to: usize,
 }
 
+/// Bytes copied with one fixed-size move when the source has them.
+const WINDOW: usize = 16;
+
+/// Appends `src[range]`. Mostly a separator or two: copying a fixed window and cutting it
+/// back compiles to a few moves, where a copy of variable length is a call to `memcpy`.
+#[inline]
+fn copy(out: &mut Vec<u8>, src: &[u8], range: Range<usize>) {
+    let len = range.len();
+    match src.get(range.start..range.start + WINDOW) {
+        Some(window) if len <= WINDOW => {
+            out.extend_from_slice(window);
+            out.truncate(out.len() - (WINDOW - len));
+        }
+        _ => out.extend_from_slice(&src[range]),
+    }
+}
+
 impl<'a> Splice<'a> {
     /// Starts the output of `src`.
     pub fn new(src: &'a [u8]) -> Self {
@@ -49,15 +66,7 @@ impl<'a> Splice<'a> {
             field.span.start >= self.copied_to,
             "replacements out of order"
         );
-        let gap = &self.src[self.copied_to..field.span.start];
-        if gap.len() <= 8 {
-            // Mostly a separator: pushing beats a call to memcpy.
-            for &b in gap {
-                self.out.push(b);
-            }
-        } else {
-            self.out.extend_from_slice(gap);
-        }
+        copy(&mut self.out, self.src, self.copied_to..field.span.start);
         field.number.rewrite(
             &mut self.out,
             &self.src[field.span.clone()],
