@@ -165,7 +165,9 @@ fn assert_same_within_precision(original: &[u8], back: &[u8], what: &str) {
         }
         assert!(*na && *nb, "{what}: text differs: {sa:?} became {sb:?}");
         let (va, vb): (f64, f64) = (sa.parse().unwrap(), sb.parse().unwrap());
-        let tol = 0.5 * 10f64.powi(-decimals(sa)) + 0.5 * 10f64.powi(-decimals(sb)) + 1e-9;
+        // Within one unit of the coarser last digit: the intermediate file is rounded too, and
+        // a rotation mixes a pose's rounded X, Y, Z.
+        let tol = 10f64.powi(-decimals(sa).min(decimals(sb))) + 1e-9;
         // An angle of a half turn may come back as -180 for 180: the same angle, both in range.
         let half_turn = (va.abs() - 180.0).abs() <= tol && (vb.abs() - 180.0).abs() <= tol;
         assert!(
@@ -210,6 +212,32 @@ fn a_correction_and_its_inverse_give_every_program_back() {
                     &format!("{name} {result} {frame:?}"),
                 );
             }
+        }
+    }
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+
+    /// Any rigid correction of the size a part is misplaced by (up to 80 mm, 20° tilt, 45°
+    /// about the vertical), applied and undone, gives every program back. (Far larger
+    /// rotations can bring back an equivalent form of an orientation, e.g. a UR rotation
+    /// vector of 3.1415 rad as -3.1417 rad about the opposite axis.)
+    #[test]
+    fn random_corrections_round_trip_every_program(
+        x in -80.0f64..80.0, y in -80.0f64..80.0, z in -80.0f64..80.0,
+        w in -20.0f64..20.0, p in -20.0f64..20.0, r in -45.0f64..45.0,
+        part in proptest::bool::ANY,
+    ) {
+        let c = Correction {
+            frame: if part { PoseFrame::Part } else { PoseFrame::Base },
+            delta: teach_station::pose::from_fanuc([x, y, z, w, p, r]),
+        };
+        for (name, format) in PROGRAMS {
+            let input = program(name);
+            let there = format.apply(&input, &c).unwrap();
+            let back = format.apply(&there.output, &c.inverse()).unwrap();
+            assert_same_within_precision(&input, &back.output, name);
         }
     }
 }

@@ -113,11 +113,28 @@ impl Convention {
         if !order.is_sorted_by_key(|&i| fields[i].span.start) {
             order.sort_unstable_by_key(|&i| fields[i].span.start);
         }
-        let quantities = self.quantities();
+        let decimals = self.output_decimals(fields);
         for &i in order.iter() {
-            splice.replace(&fields[i], new[i], quantities[i]);
+            splice.replace(&fields[i], new[i], decimals[i]);
         }
         Ok(())
+    }
+
+    /// The decimals each corrected number of a pose is printed with: the most any number of
+    /// the same quantity in the pose had (rotating the pose mixes them), at least the
+    /// quantity's [`Quantity::min_decimals`].
+    pub fn output_decimals(self, fields: &[Field]) -> [u8; 7] {
+        let quantities = self.quantities();
+        let mut out = [0; 7];
+        for (i, q) in quantities.iter().enumerate() {
+            out[i] = quantities
+                .iter()
+                .zip(fields)
+                .filter(|(other, _)| *other == q)
+                .map(|(_, f)| f.number.style.decimals)
+                .fold(q.min_decimals(), u8::max);
+        }
+        out
     }
 }
 

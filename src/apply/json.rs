@@ -7,7 +7,6 @@
 //! `"units"` member, if present, must be `"mm"`.
 
 use super::convention::Convention;
-use super::number::Quantity;
 use super::scan::Cursor;
 use super::splice::{Field, Splice};
 use super::{Applied, Correction, SyntaxError};
@@ -28,7 +27,7 @@ enum Member {
 struct Parser<'a> {
     c: Cursor<'a>,
     /// Every corrected number, to be written in order of position.
-    edits: Vec<(Field, f64, Quantity)>,
+    edits: Vec<(Field, f64, u8)>,
     poses: usize,
     delta: nalgebra::Isometry3<f64>,
 }
@@ -164,8 +163,9 @@ impl Parser<'_> {
         let new = convention
             .corrected(&values, &self.delta)
             .map_err(|m| SyntaxError::at(self.c.src, open, m))?;
-        for ((field, value), quantity) in fields.into_iter().zip(new).zip(convention.quantities()) {
-            self.edits.push((field, value, *quantity));
+        let decimals = convention.output_decimals(&fields);
+        for ((field, value), decimals) in fields.into_iter().zip(new).zip(decimals) {
+            self.edits.push((field, value, decimals));
         }
         self.poses += 1;
         Ok(())
@@ -188,8 +188,8 @@ pub fn apply(src: &[u8], correction: &Correction) -> Result<Applied, SyntaxError
     let mut edits = parser.edits;
     edits.sort_by_key(|(field, ..)| field.span.start);
     let mut splice = Splice::new(src);
-    for (field, value, quantity) in &edits {
-        splice.replace(field, *value, *quantity);
+    for (field, value, decimals) in &edits {
+        splice.replace(field, *value, *decimals);
     }
     Ok(Applied {
         output: splice.finish(),

@@ -2,9 +2,10 @@
 //!
 //! A number is read together with its [`NumberStyle`] (decimals after the point, whether a
 //! value below one had its leading `0`, the width it was padded to). A corrected value is
-//! printed with the same decimals, but never fewer than its [`Quantity`] needs to keep the
-//! correction (a quaternion written `1` gets six decimals once it is rotated). A value that
-//! did not change at its printed precision keeps its original text byte for byte.
+//! printed with the decimals of its pose's numbers of the same [`Quantity`] (a rotation mixes
+//! X into Y, so a pose's X, Y, Z share the finest of their precisions), but never fewer than
+//! the quantity needs to keep the correction (a quaternion written `1` gets six decimals once
+//! it is rotated). A value that did not change at that precision keeps its text byte for byte.
 //!
 //! Reading takes the exact fast path of Clinger (an integer mantissa below 2^53 divided by an
 //! exact power of ten is correctly rounded); anything else goes to the standard library.
@@ -316,12 +317,12 @@ impl Number {
 
     /// Appends the text for `value` in place of this number, whose text was `original`.
     ///
-    /// `value` is printed with this number's decimals, at least `quantity`'s, right-aligned
-    /// to the original width when the number was aligned; `original` is kept when it reads
-    /// the same at that precision.
+    /// `value` is printed with `decimals` (at least this number's own), right-aligned to the
+    /// original width when the number was aligned; `original` is kept when it reads the same
+    /// at that precision.
     #[inline]
-    pub fn rewrite(&self, out: &mut Vec<u8>, original: &[u8], value: f64, quantity: Quantity) {
-        let decimals = self.style.decimals.max(quantity.min_decimals());
+    pub fn rewrite(&self, out: &mut Vec<u8>, original: &[u8], value: f64, decimals: u8) {
+        let decimals = decimals.max(self.style.decimals);
         let start = out.len();
         let old = self
             .scaled_at(decimals)
@@ -409,15 +410,25 @@ mod tests {
     fn unchanged_values_keep_their_text_and_changed_ones_gain_decimals() {
         let n = parse_number(b"1").unwrap();
         let mut out = Vec::new();
-        n.rewrite(&mut out, b"1", 1.0 - 1e-12, Quantity::Quaternion);
+        n.rewrite(
+            &mut out,
+            b"1",
+            1.0 - 1e-12,
+            Quantity::Quaternion.min_decimals(),
+        );
         assert_eq!(out, b"1");
         out.clear();
-        n.rewrite(&mut out, b"1", 0.99996192, Quantity::Quaternion);
+        n.rewrite(
+            &mut out,
+            b"1",
+            0.99996192,
+            Quantity::Quaternion.min_decimals(),
+        );
         assert_eq!(out, b"0.999962");
         let mut aligned = parse_number(b"1250.000").unwrap();
         aligned.style.width = 10;
         out.clear();
-        aligned.rewrite(&mut out, b"  1250.000", -1250.5, Quantity::Millimetre);
+        aligned.rewrite(&mut out, b"  1250.000", -1250.5, 3);
         assert_eq!(out, b" -1250.500");
     }
 

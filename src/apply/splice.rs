@@ -2,7 +2,7 @@
 
 use std::ops::Range;
 
-use super::number::{Number, Quantity};
+use super::number::Number;
 
 /// A number of a pose in the text: where it is and what it says.
 #[derive(Debug, Clone, PartialEq)]
@@ -60,8 +60,8 @@ impl<'a> Splice<'a> {
         self.src
     }
 
-    /// Writes `value` in place of `field`.
-    pub fn replace(&mut self, field: &Field, value: f64, quantity: Quantity) {
+    /// Writes `value` in place of `field`, with `decimals` at least.
+    pub fn replace(&mut self, field: &Field, value: f64, decimals: u8) {
         debug_assert!(
             field.span.start >= self.copied_to,
             "replacements out of order"
@@ -71,7 +71,7 @@ impl<'a> Splice<'a> {
             &mut self.out,
             &self.src[field.span.clone()],
             value,
-            quantity,
+            decimals,
         );
         self.copied_to = field.span.end;
     }
