@@ -54,3 +54,15 @@ impl Correction {
         }
     }
 }
+
+/// A pure shift of base-frame poses by `(x, y, z)` mm, for the format tests.
+#[cfg(test)]
+pub(crate) fn shift(x: f64, y: f64, z: f64) -> Correction {
+    Correction {
+        frame: PoseFrame::Base,
+        delta: Isometry3::from_parts(
+            nalgebra::Translation3::new(x, y, z),
+            nalgebra::UnitQuaternion::identity(),
+        ),
+    }
+}

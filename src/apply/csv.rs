@@ -321,15 +321,7 @@ pub fn apply(src: &[u8], correction: &Correction) -> Result<Applied, SyntaxError
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::apply::PoseFrame;
-    use nalgebra::{Isometry3, Translation3};
-
-    fn shift(x: f64) -> Correction {
-        Correction {
-            frame: PoseFrame::Base,
-            delta: Isometry3::from_parts(Translation3::new(x, 0.0, 0.0), Default::default()),
-        }
-    }
+    use crate::apply::correction::shift;
 
     fn run(text: &str, c: &Correction) -> Result<String, SyntaxError> {
         apply(text.as_bytes(), c).map(|a| String::from_utf8(a.output).unwrap())
@@ -339,7 +331,7 @@ mod tests {
     fn moves_the_pose_columns_and_keeps_the_rest() {
         let text =
             "# cell 4\r\nid;X;y;z;speed\r\n1;10.5;\"2\";3.25;100\r\n\r\n2; -1.0 ;0;0;\"a;b\"\r\n";
-        let out = run(text, &shift(1.0)).unwrap();
+        let out = run(text, &shift(1.0, 0.0, 0.0)).unwrap();
         assert_eq!(
             out,
             "# cell 4\r\nid;X;y;z;speed\r\n1;11.50;\"2\";3.25;100\r\n\r\n2; 0.00 ;0;0;\"a;b\"\r\n"
@@ -348,7 +340,7 @@ mod tests {
 
     #[test]
     fn errors_name_line_column_and_field() {
-        let c = shift(1.0);
+        let c = shift(1.0, 0.0, 0.0);
         let err = run("x,y,z\n1,2,3\n1,2\n", &c).unwrap_err();
         assert_eq!(err.line, 3);
         assert!(err.message.contains("\"z\" is missing"), "{}", err.message);

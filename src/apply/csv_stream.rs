@@ -231,15 +231,8 @@ pub fn apply_stream(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::apply::{PoseFrame, csv};
-    use nalgebra::{Isometry3, Translation3};
-
-    fn shift(x: f64) -> Correction {
-        Correction {
-            frame: PoseFrame::Base,
-            delta: Isometry3::from_parts(Translation3::new(x, 0.0, 0.0), Default::default()),
-        }
-    }
+    use crate::apply::correction::shift;
+    use crate::apply::csv;
 
     #[test]
     fn streaming_in_small_pieces_gives_the_same_text_and_line_numbers() {
@@ -257,7 +250,7 @@ mod tests {
             text.push_str(&format!("{i}.5,2.25,3,0,0,{}\r\n", i % 180));
         }
         text.push_str("9,9,9,0,0,0");
-        let c = shift(0.5);
+        let c = shift(0.5, 0.0, 0.0);
         let mut streamed = Vec::new();
         let poses = apply_stream(Trickle(text.as_bytes()), &mut streamed, &c).unwrap();
         assert_eq!(poses, 3001);
@@ -278,7 +271,7 @@ mod tests {
                 i % 90
             ));
         }
-        let c = shift(0.25);
+        let c = shift(0.25, 0.0, 0.0);
         let mut streamed = Vec::new();
         assert_eq!(
             apply_stream(text.as_bytes(), &mut streamed, &c).unwrap(),

@@ -279,12 +279,12 @@ fn complete(fields: &[Option<Field>; 6]) -> Option<[Field; 6]> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::{Isometry3, Translation3};
+    use crate::apply::correction::shift;
 
     fn run(text: &str, frame: PoseFrame) -> Result<Applied, SyntaxError> {
         let c = Correction {
             frame,
-            delta: Isometry3::from_parts(Translation3::new(-2000.0, 0.0, 0.5), Default::default()),
+            ..shift(-2000.0, 0.0, 0.5)
         };
         apply(text.as_bytes(), &c)
     }

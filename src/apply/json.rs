@@ -201,15 +201,10 @@ pub fn apply(src: &[u8], correction: &Correction) -> Result<Applied, SyntaxError
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::apply::PoseFrame;
-    use nalgebra::{Isometry3, Translation3};
+    use crate::apply::correction::shift;
 
     fn run(text: &str) -> Result<String, SyntaxError> {
-        let c = Correction {
-            frame: PoseFrame::Base,
-            delta: Isometry3::from_parts(Translation3::new(0.0, 0.0, 10.0), Default::default()),
-        };
-        apply(text.as_bytes(), &c).map(|a| String::from_utf8(a.output).unwrap())
+        apply(text.as_bytes(), &shift(0.0, 0.0, 10.0)).map(|a| String::from_utf8(a.output).unwrap())
     }
 
     #[test]

@@ -217,15 +217,10 @@ pub fn apply(src: &[u8], correction: &Correction) -> Result<Applied, SyntaxError
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::apply::PoseFrame;
-    use nalgebra::{Isometry3, Translation3};
+    use crate::apply::correction::shift;
 
     fn run(text: &str) -> Result<Applied, SyntaxError> {
-        let c = Correction {
-            frame: PoseFrame::Base,
-            delta: Isometry3::from_parts(Translation3::new(1.0, 0.0, 0.0), Default::default()),
-        };
-        apply(text.as_bytes(), &c)
+        apply(text.as_bytes(), &shift(1.0, 0.0, 0.0))
     }
 
     #[test]

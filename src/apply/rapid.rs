@@ -276,15 +276,10 @@ fn declaration(c: &mut Cursor<'_>, walk: &mut Walk<'_, '_>) -> Result<(), Syntax
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::apply::PoseFrame;
-    use nalgebra::{Isometry3, Translation3};
+    use crate::apply::correction::shift;
 
     fn run(text: &str) -> Result<Applied, SyntaxError> {
-        let c = Correction {
-            frame: PoseFrame::Base,
-            delta: Isometry3::from_parts(Translation3::new(0.0, 2.0, 0.0), Default::default()),
-        };
-        apply(text.as_bytes(), &c)
+        apply(text.as_bytes(), &shift(0.0, 2.0, 0.0))
     }
 
     #[test]
