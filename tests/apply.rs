@@ -515,55 +515,70 @@ fn export(controller: &str, extra: &[&str]) -> String {
 #[test]
 fn export_prints_the_measured_frame_in_every_controllers_convention() {
     let m = result_matrix("general", "measured_frame");
-    let kuka_text = export("kuka", &["--number", "2"]);
-    assert!(
-        kuka_text.starts_with("BASE_DATA[2]={X 1203.400,Y -148.100,Z 401.200,A "),
-        "{kuka_text}"
-    );
-    assert_pose_close(
-        &kuka(&numbers_after(&kuka_text, "={X ", 6)),
-        &m,
-        1e-3,
-        "kuka",
-    );
-
-    let abb_text = export("abb", &["--number", "3"]);
-    assert!(
-        abb_text.starts_with("PERS wobjdata wobj3 := [FALSE,TRUE,\"\",[["),
-        "{abb_text}"
-    );
-    assert!(
-        abb_text.ends_with("]],[[0,0,0],[1,0,0,0]]];\n"),
-        "{abb_text}"
-    );
-    assert_pose_close(
-        &abb(&numbers_after(&abb_text, "\"\",[[", 7)),
-        &m,
-        1e-3,
-        "abb",
-    );
-
+    /// One controller's text: how it starts and ends, where its numbers are, their formula.
+    struct Case {
+        controller: &'static str,
+        args: &'static [&'static str],
+        starts: &'static str,
+        ends: &'static str,
+        key: &'static str,
+        count: usize,
+        convention: fn(&[f64]) -> Matrix4<f64>,
+    }
+    let cases = [
+        Case {
+            controller: "kuka",
+            args: &["--number", "2"],
+            starts: "BASE_DATA[2]={X 1203.400,Y -148.100,Z 401.200,A ",
+            ends: "}\n",
+            key: "={X ",
+            count: 6,
+            convention: kuka,
+        },
+        Case {
+            controller: "abb",
+            args: &["--number", "3"],
+            starts: "PERS wobjdata wobj3 := [FALSE,TRUE,\"\",[[",
+            ends: "]],[[0,0,0],[1,0,0,0]]];\n",
+            key: "\"\",[[",
+            count: 7,
+            convention: abb,
+        },
+        Case {
+            controller: "yaskawa",
+            args: &[],
+            starts: "//UFRAME 1\n///BUSER ",
+            ends: "\n",
+            key: "BUSER ",
+            count: 6,
+            convention: fanuc,
+        },
+        Case {
+            controller: "ur",
+            args: &[],
+            starts: "p[",
+            ends: "]\n",
+            key: "p[",
+            count: 6,
+            convention: ur,
+        },
+    ];
+    for case in cases {
+        let text = export(case.controller, case.args);
+        assert!(
+            text.starts_with(case.starts) && text.ends_with(case.ends),
+            "{text}"
+        );
+        let numbers = numbers_after(&text, case.key, case.count);
+        assert_pose_close(&(case.convention)(&numbers), &m, 1e-3, case.controller);
+    }
     let fanuc_text = export("fanuc", &["--number", "4", "--register", "50"]);
     let values: Vec<f64> = (1..=6)
         .map(|i| numbers_after(&fanuc_text, &format!("PR[50,{i}]="), 1)[0])
         .collect();
     assert_pose_close(&fanuc(&values), &m, 1e-3, "fanuc");
+    assert!(fanuc_text.starts_with("! UFRAME[4]"), "{fanuc_text}");
     assert!(fanuc_text.ends_with("UFRAME[4]=PR[50] ;\n"), "{fanuc_text}");
-
-    let yaskawa_text = export("yaskawa", &[]);
-    assert!(
-        yaskawa_text.starts_with("//UFRAME 1\n///BUSER "),
-        "{yaskawa_text}"
-    );
-    assert_pose_close(
-        &fanuc(&numbers_after(&yaskawa_text, "BUSER ", 6)),
-        &m,
-        1e-3,
-        "yaskawa",
-    );
-
-    let ur_text = export("ur", &[]);
-    assert_pose_close(&ur(&numbers_after(&ur_text, "p[", 6)), &m, 1e-3, "ur");
 
     let output = bin()
         .args(["export", "--frame"])
