@@ -88,6 +88,14 @@ impl Format {
         ("ur", Format::UrScript),
     ];
 
+    /// The format's `--format` name.
+    pub fn name(self) -> &'static str {
+        Format::ALL
+            .iter()
+            .find(|(_, f)| *f == self)
+            .map_or("?", |(n, _)| n)
+    }
+
     /// The format of a file, from its extension.
     pub fn from_path(path: &Path) -> Result<Self, ApplyError> {
         let ext = path

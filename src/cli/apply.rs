@@ -53,9 +53,9 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         PoseFrame::Part => "part",
     };
     println!(
-        "{} poses corrected ({:?}, --frame {frame}): {} -> {}",
+        "{} poses corrected ({}, --frame {frame}): {} -> {}",
         report.poses,
-        report.format,
+        report.format.name(),
         args.path.display(),
         args.out.display()
     );
