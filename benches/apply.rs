@@ -7,7 +7,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use teach_station::apply::{Correction, Format, PoseFrame, apply_file};
+use teach_station::apply::{Convention, Correction, Format, PoseFrame, apply_file};
 use teach_station::pose;
 
 const POSES: usize = 1_000_000;
@@ -75,5 +75,34 @@ fn bench(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench);
+/// The pose arithmetic alone, per pose: what the text handling is measured against.
+fn bench_pose(c: &mut Criterion) {
+    let delta = pose::from_fanuc([3.894, -0.055, 1.2, 0.3, -0.4, 1.2]);
+    let mut group = c.benchmark_group("apply_one_pose");
+    for (name, convention, values) in [
+        (
+            "point",
+            Convention::Point,
+            [1200.0, -150.0, 640.0, 0.0, 0.0, 0.0, 0.0],
+        ),
+        (
+            "fanuc",
+            Convention::Fanuc,
+            [1200.0, -150.0, 640.0, -165.0, 2.5, 90.0, 0.0],
+        ),
+        (
+            "abb",
+            Convention::Abb,
+            [1200.0, -150.0, 640.0, 0.0493, 0.7054, 0.7054, -0.0493],
+        ),
+    ] {
+        let n = convention.count();
+        group.bench_function(name, |b| {
+            b.iter(|| convention.corrected(std::hint::black_box(&values[..n]), &delta))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench, bench_pose);
 criterion_main!(benches);

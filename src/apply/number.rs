@@ -255,17 +255,32 @@ fn write_scaled(out: &mut Vec<u8>, n: i64, decimals: u8, leading_zero: bool) {
         sign + digits
     } else {
         let len = sign + int_len + 1 + d;
-        // Up to 9 decimals the fraction is a u32 remainder; beyond, |n| < 10^d already.
-        let (int, frac) = match POW10_U32.get(d) {
-            Some(&scale) => (magnitude / scale, magnitude % scale),
-            None => (0, magnitude),
-        };
+        let (int, frac) = split_decimals(magnitude, d);
         put_digits(&mut text, len, frac, d.min(10));
         text[sign + int_len] = b'.';
         put_digits(&mut text, sign + int_len, int, int_len);
         len
     };
     append_short(out, &text, len);
+}
+
+/// `m` cut into its integer part and its last `d` digits. The usual decimals get a constant
+/// divisor each, which compiles to a multiplication instead of a division.
+#[inline]
+fn split_decimals(m: u32, d: usize) -> (u32, u32) {
+    match d {
+        1 => (m / 10, m % 10),
+        2 => (m / 100, m % 100),
+        3 => (m / 1_000, m % 1_000),
+        4 => (m / 10_000, m % 10_000),
+        5 => (m / 100_000, m % 100_000),
+        6 => (m / 1_000_000, m % 1_000_000),
+        // Beyond 9 decimals |n| < 2^31 < 10^d: all of it is fraction.
+        _ => match POW10_U32.get(d) {
+            Some(&scale) => (m / scale, m % scale),
+            None => (0, m),
+        },
+    }
 }
 
 /// Powers of ten that fit a `u32`.
