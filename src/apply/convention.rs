@@ -122,19 +122,20 @@ impl Convention {
 
     /// The decimals each corrected number of a pose is printed with: the most any number of
     /// the same quantity in the pose had (rotating the pose mixes them), at least the
-    /// quantity's [`Quantity::min_decimals`].
+    /// quantity's [`Quantity::min_decimals`]. The position is the first three numbers, the
+    /// orientation the rest.
     pub fn output_decimals(self, fields: &[Field]) -> [u8; 7] {
         let quantities = self.quantities();
-        let mut out = [0; 7];
-        for (i, q) in quantities.iter().enumerate() {
-            out[i] = quantities
+        let n = quantities.len();
+        let most = |range: std::ops::Range<usize>| {
+            fields[range.clone()]
                 .iter()
-                .zip(fields)
-                .filter(|(other, _)| *other == q)
-                .map(|(_, f)| f.number.style.decimals)
-                .fold(q.min_decimals(), u8::max);
-        }
-        out
+                .map(|f| f.number.style.decimals)
+                .fold(quantities[range.start].min_decimals(), u8::max)
+        };
+        let position = most(0..3);
+        let orientation = if n > 3 { most(3..n) } else { 0 };
+        std::array::from_fn(|i| if i < 3 { position } else { orientation })
     }
 }
 

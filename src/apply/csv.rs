@@ -60,7 +60,11 @@ fn field_end(src: &[u8], start: usize, line_end: usize, sep: u8) -> Result<usize
             }
         }
     }
-    Ok(memchr(sep, &src[i..line_end]).map_or(line_end, |j| i + j))
+    // Fields are short: a plain loop beats the set-up of a vectorised search.
+    Ok(src[i..line_end]
+        .iter()
+        .position(|&c| c == sep)
+        .map_or(line_end, |j| i + j))
 }
 
 /// The field's text without blanks and quotes around it.
