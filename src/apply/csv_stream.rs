@@ -67,7 +67,7 @@ impl<'h> Parallel<'h> {
     }
 
     /// Corrects `src` (the next whole data lines of the file) and hands the corrected text
-    /// to `write`, in order, a piece of about [`CHUNK`] bytes at a time. Returns the poses
+    /// to `write`, in order, a piece of about 4 MB at a time. Returns the poses
     /// corrected so far.
     pub fn feed(
         &mut self,
