@@ -6,7 +6,7 @@ use super::SyntaxError;
 use super::number::Quantity;
 use super::representation::{nearest_quaternion, nearest_rotation_vector, nearest_zyx};
 use super::splice::{Field, Splice};
-use crate::pose;
+use crate::pose::{self, PoseError};
 
 /// How the numbers of one pose are written: their order, units and rotation convention.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -54,8 +54,9 @@ impl Convention {
     }
 
     /// The numbers of `delta * pose` for the pose written as `v` (this convention's order),
-    /// the orientation in the form nearest to `v`'s. Only the first `len()` values are used.
-    pub fn corrected(self, v: &[f64], delta: &Isometry3<f64>) -> Result<[f64; 7], String> {
+    /// the orientation in the form nearest to `v`'s. Only the first [`Self::count`] values are
+    /// used; an ABB quaternion of zero length is an error.
+    pub fn corrected(self, v: &[f64], delta: &Isometry3<f64>) -> Result<[f64; 7], PoseError> {
         let mut out = [0.0; 7];
         match self {
             Convention::Point => {
@@ -72,7 +73,7 @@ impl Convention {
             }
             Convention::Abb => {
                 let given = [v[0], v[1], v[2], v[3], v[4], v[5], v[6]];
-                let pose = pose::from_abb(given, "robtarget").map_err(|e| e.to_string())?;
+                let pose = pose::from_abb(given, "robtarget")?;
                 let a = pose::to_abb(&(delta * pose));
                 // Keep the file's norm (a quaternion printed with few digits is not exactly
                 // unit): the controller normalises it, and unchanged values keep their text.
@@ -107,7 +108,7 @@ impl Convention {
         }
         let new = self
             .corrected(&values[..n], delta)
-            .map_err(|message| SyntaxError::at(splice.src(), fields[0].span.start, message))?;
+            .map_err(|e| SyntaxError::at(splice.src(), fields[0].span.start, e.to_string()))?;
         let mut order = [0, 1, 2, 3, 4, 5, 6];
         let order = &mut order[..n];
         if !order.is_sorted_by_key(|&i| fields[i].span.start) {
@@ -183,6 +184,6 @@ mod tests {
         let err = Convention::Abb
             .corrected(&[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], &Isometry3::identity())
             .unwrap_err();
-        assert!(err.contains("zero length"), "{err}");
+        assert!(err.to_string().contains("zero length"), "{err}");
     }
 }

@@ -162,7 +162,7 @@ impl Parser<'_> {
         let values: Vec<f64> = fields.iter().map(|f| f.number.value).collect();
         let new = convention
             .corrected(&values, &self.delta)
-            .map_err(|m| SyntaxError::at(self.c.src, open, m))?;
+            .map_err(|e| SyntaxError::at(self.c.src, open, e.to_string()))?;
         let decimals = convention.output_decimals(&fields);
         for ((field, value), decimals) in fields.into_iter().zip(new).zip(decimals) {
             self.edits.push((field, value, decimals));
