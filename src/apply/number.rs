@@ -69,97 +69,84 @@ const POW10: [f64; 23] = [
     1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
 ];
 
+/// Exact powers of ten as `i64`, up to the most decimals a number is printed with.
+const POW10_I64: [i64; 18] = [
+    1,
+    10,
+    100,
+    1_000,
+    10_000,
+    100_000,
+    1_000_000,
+    10_000_000,
+    100_000_000,
+    1_000_000_000,
+    10_000_000_000,
+    100_000_000_000,
+    1_000_000_000_000,
+    10_000_000_000_000,
+    100_000_000_000_000,
+    1_000_000_000_000_000,
+    10_000_000_000_000_000,
+    100_000_000_000_000_000,
+];
+
 /// Most decimals a number is printed with.
 const MAX_DECIMALS: u8 = 17;
 
 /// Reads a decimal number (`-12.5`, `.5`, `3`, `9E+09`); `None` unless all of `text` is one
 /// finite number.
 pub fn parse_number(text: &[u8]) -> Option<Number> {
-    let mut i = 0;
-    let negative = match text.first() {
-        Some(b'-') => {
-            i = 1;
-            true
-        }
-        Some(b'+') => {
-            i = 1;
-            false
-        }
-        _ => false,
+    let (negative, body) = match text {
+        [b'-', rest @ ..] => (true, rest),
+        [b'+', rest @ ..] => (false, rest),
+        _ => (false, text),
     };
     let mut mantissa: u64 = 0;
-    let mut digits = 0usize;
-    let int_start = i;
-    while let Some(d) = text.get(i).filter(|c| c.is_ascii_digit()) {
-        mantissa = mantissa.wrapping_mul(10).wrapping_add(u64::from(d - b'0'));
-        digits += 1;
+    let mut i = 0;
+    while let Some(&c) = body.get(i).filter(|c| c.is_ascii_digit()) {
+        mantissa = mantissa.wrapping_mul(10).wrapping_add(u64::from(c - b'0'));
         i += 1;
     }
-    let int_digits = i - int_start;
-    let mut frac_digits = 0usize;
-    if text.get(i) == Some(&b'.') {
+    let int_digits = i;
+    let mut frac_digits = 0;
+    if body.get(i) == Some(&b'.') {
         i += 1;
-        while let Some(d) = text.get(i).filter(|c| c.is_ascii_digit()) {
-            mantissa = mantissa.wrapping_mul(10).wrapping_add(u64::from(d - b'0'));
-            digits += 1;
-            frac_digits += 1;
+        while let Some(&c) = body.get(i).filter(|c| c.is_ascii_digit()) {
+            mantissa = mantissa.wrapping_mul(10).wrapping_add(u64::from(c - b'0'));
             i += 1;
+            frac_digits += 1;
         }
     }
+    let digits = int_digits + frac_digits;
     if digits == 0 {
         return None;
     }
-    let mut exponent: Option<i64> = None;
-    if matches!(text.get(i), Some(b'e' | b'E')) {
-        i += 1;
-        let exp_negative = match text.get(i) {
-            Some(b'-') => {
-                i += 1;
-                true
-            }
-            Some(b'+') => {
-                i += 1;
-                false
-            }
-            _ => false,
-        };
-        let exp_start = i;
-        let mut e: i64 = 0;
-        while let Some(d) = text.get(i).filter(|c| c.is_ascii_digit()) {
-            e = (e * 10 + i64::from(d - b'0')).min(100_000);
-            i += 1;
-        }
-        if i == exp_start {
-            return None;
-        }
-        exponent = Some(if exp_negative { -e } else { e });
-    }
-    if i != text.len() {
-        return None;
-    }
     let leading_zero = int_digits > 0 || frac_digits == 0;
-    if exponent.is_none() && digits <= 15 && frac_digits < POW10.len() {
+    if i == body.len() && digits <= 15 && frac_digits <= usize::from(MAX_DECIMALS) {
+        // Clinger's fast path: both exact, so the quotient is correctly rounded.
         let magnitude = mantissa as f64 / POW10[frac_digits];
         let signed = mantissa as i64;
         return Some(Number {
             value: if negative { -magnitude } else { magnitude },
             style: NumberStyle {
-                decimals: frac_digits.min(MAX_DECIMALS as usize) as u8,
+                decimals: frac_digits as u8,
                 leading_zero,
                 width: 0,
             },
-            scaled: (frac_digits <= MAX_DECIMALS as usize).then_some(if negative {
-                -signed
-            } else {
-                signed
-            }),
+            scaled: Some(if negative { -signed } else { signed }),
         });
     }
+    let exponent = match &body[i..] {
+        [] => 0,
+        [b'e' | b'E', exp @ ..] => parse_exponent(exp)?,
+        _ => return None,
+    };
     let value: f64 = std::str::from_utf8(text).ok()?.parse().ok()?;
     if !value.is_finite() {
         return None;
     }
-    let decimals = (frac_digits as i64 - exponent.unwrap_or(0)).clamp(0, i64::from(MAX_DECIMALS));
+    let decimals = (frac_digits as i64 - exponent).clamp(0, i64::from(MAX_DECIMALS));
     Some(Number {
         value,
         style: NumberStyle {
@@ -169,6 +156,22 @@ pub fn parse_number(text: &[u8]) -> Option<Number> {
         },
         scaled: None,
     })
+}
+
+/// The exponent after `e`: an optional sign and at least one digit.
+fn parse_exponent(text: &[u8]) -> Option<i64> {
+    let (negative, digits) = match text {
+        [b'-', rest @ ..] => (true, rest),
+        [b'+', rest @ ..] => (false, rest),
+        _ => (false, text),
+    };
+    if digits.is_empty() || !digits.iter().all(u8::is_ascii_digit) {
+        return None;
+    }
+    let e = digits
+        .iter()
+        .fold(0i64, |e, &c| (e * 10 + i64::from(c - b'0')).min(100_000));
+    Some(if negative { -e } else { e })
 }
 
 /// `value * 10^decimals` rounded to an integer, when that is certainly what the decimal
@@ -325,9 +328,13 @@ impl Number {
     }
 
     /// This number's digits at `decimals` (at least its own) as an integer, if known exactly.
+    #[inline]
     fn scaled_at(&self, decimals: u8) -> Option<i64> {
-        let extra = u32::from(decimals.saturating_sub(self.style.decimals));
-        self.scaled?.checked_mul(10i64.checked_pow(extra)?)
+        let scaled = self.scaled?;
+        match decimals.saturating_sub(self.style.decimals) {
+            0 => Some(scaled),
+            extra => scaled.checked_mul(*POW10_I64.get(usize::from(extra))?),
+        }
     }
 
     /// Appends the text for `value` in place of this number, whose text was `original`.
