@@ -242,6 +242,29 @@ proptest::proptest! {
     }
 }
 
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(200))]
+
+    /// Damaged programs (bytes overwritten with the characters the parsers care about, or
+    /// cut short) give a result or an error, never a panic.
+    #[test]
+    fn damaged_programs_never_panic(
+        edits in proptest::collection::vec((0usize..4096, 0usize..24), 1..6),
+        cut in 0usize..4096,
+    ) {
+        let c = correction("general", PoseFrame::Base);
+        for (name, format) in PROGRAMS {
+            let mut text = program(name);
+            for (at, pick) in &edits {
+                let at = at % text.len();
+                text[at] = b"[]{},;:=\"'!#.-+eE0x \n\r\t/P"[*pick];
+            }
+            text.truncate(cut.min(text.len()));
+            let _ = format.apply(&text, &c);
+        }
+    }
+}
+
 #[test]
 fn pose_counts_of_the_fixtures() {
     let c = correction("general", PoseFrame::Base);
