@@ -63,33 +63,27 @@ pub struct Number {
     scaled: Option<i64>,
 }
 
-/// Exact powers of ten as `f64`.
-const POW10: [f64; 23] = [
-    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
-    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
-];
+/// Powers of ten as integers, 10^0 to 10^19.
+const POW10_INT: [u64; 20] = {
+    let mut table = [1u64; 20];
+    let mut i = 1;
+    while i < table.len() {
+        table[i] = table[i - 1] * 10;
+        i += 1;
+    }
+    table
+};
 
-/// Exact powers of ten as `i64`, up to the most decimals a number is printed with.
-const POW10_I64: [i64; 18] = [
-    1,
-    10,
-    100,
-    1_000,
-    10_000,
-    100_000,
-    1_000_000,
-    10_000_000,
-    100_000_000,
-    1_000_000_000,
-    10_000_000_000,
-    100_000_000_000,
-    1_000_000_000_000,
-    10_000_000_000_000,
-    100_000_000_000_000,
-    1_000_000_000_000_000,
-    10_000_000_000_000_000,
-    100_000_000_000_000_000,
-];
+/// Powers of ten as `f64`, exact, up to the most decimals a number is printed with.
+const POW10: [f64; MAX_DECIMALS as usize + 1] = {
+    let mut table = [1.0; MAX_DECIMALS as usize + 1];
+    let mut i = 0;
+    while i < table.len() {
+        table[i] = POW10_INT[i] as f64;
+        i += 1;
+    }
+    table
+};
 
 /// Most decimals a number is printed with.
 const MAX_DECIMALS: u8 = 17;
@@ -279,26 +273,12 @@ fn split_decimals(m: u32, d: usize) -> (u32, u32) {
         5 => (m / 100_000, m % 100_000),
         6 => (m / 1_000_000, m % 1_000_000),
         // Beyond 9 decimals |n| < 2^31 < 10^d: all of it is fraction.
-        _ => match POW10_U32.get(d) {
-            Some(&scale) => (m / scale, m % scale),
+        _ => match POW10_INT.get(d).and_then(|&p| u32::try_from(p).ok()) {
+            Some(scale) => (m / scale, m % scale),
             None => (0, m),
         },
     }
 }
-
-/// Powers of ten that fit a `u32`.
-const POW10_U32: [u32; 10] = [
-    1,
-    10,
-    100,
-    1_000,
-    10_000,
-    100_000,
-    1_000_000,
-    10_000_000,
-    100_000_000,
-    1_000_000_000,
-];
 
 /// The standard library's fixed notation, cleaned as [`write_fixed`] promises.
 fn write_slow(out: &mut Vec<u8>, value: f64, decimals: u8, leading_zero: bool) {
@@ -333,7 +313,7 @@ impl Number {
         let scaled = self.scaled?;
         match decimals.saturating_sub(self.style.decimals) {
             0 => Some(scaled),
-            extra => scaled.checked_mul(*POW10_I64.get(usize::from(extra))?),
+            extra => scaled.checked_mul(i64::try_from(*POW10_INT.get(usize::from(extra))?).ok()?),
         }
     }
 
