@@ -1,0 +1,84 @@
+//! Rewriting a text in one pass: copy every byte, replace only the numbers of the poses.
+
+use std::ops::Range;
+
+use super::number::Number;
+
+/// A number of a pose in the text: where it is and what it says.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Field {
+    /// Its bytes in the text (with the padding before it when it was aligned).
+    pub span: Range<usize>,
+    /// Its value and style.
+    pub number: Number,
+}
+
+/// The output being built from a source text: the source with some spans replaced.
+///
+/// Replacements must come in increasing order of position; everything between them is
+/// copied unchanged.
+pub struct Splice<'a> {
+    src: &'a [u8],
+    out: Vec<u8>,
+    copied_to: usize,
+}
+
+/// Bytes copied with one fixed-size move when the source has them.
+const WINDOW: usize = 16;
+
+/// Appends `src[range]`. Mostly a separator or two: copying a fixed window and cutting it
+/// back compiles to a few moves, where a copy of variable length is a call to `memcpy`.
+#[inline]
+fn copy(out: &mut Vec<u8>, src: &[u8], range: Range<usize>) {
+    let len = range.len();
+    match src.get(range.start..range.start + WINDOW) {
+        Some(window) if len <= WINDOW => {
+            out.extend_from_slice(window);
+            out.truncate(out.len() - (WINDOW - len));
+        }
+        _ => out.extend_from_slice(&src[range]),
+    }
+}
+
+impl<'a> Splice<'a> {
+    /// Starts the output of `src`.
+    pub fn new(src: &'a [u8]) -> Self {
+        Self::with_output(src, Vec::with_capacity(src.len() + src.len() / 8 + 64))
+    }
+
+    /// Starts the output of `src` at the end of `out` (a buffer reused from chunk to chunk).
+    pub fn with_output(src: &'a [u8], out: Vec<u8>) -> Self {
+        Self {
+            src,
+            out,
+            copied_to: 0,
+        }
+    }
+
+    /// The source text.
+    pub fn src(&self) -> &'a [u8] {
+        self.src
+    }
+
+    /// Writes `value` in place of `field`, with `decimals` at least.
+    pub fn replace(&mut self, field: &Field, value: f64, decimals: u8) {
+        debug_assert!(
+            field.span.start >= self.copied_to,
+            "replacements out of order"
+        );
+        copy(&mut self.out, self.src, self.copied_to..field.span.start);
+        field.number.rewrite(
+            &mut self.out,
+            &self.src[field.span.clone()],
+            value,
+            decimals,
+        );
+        self.copied_to = field.span.end;
+    }
+
+    /// The whole output: the source up to its end copied after the last replacement.
+    pub fn finish(mut self) -> Vec<u8> {
+        self.out.extend_from_slice(&self.src[self.copied_to..]);
+        self.out
+    }
+}
