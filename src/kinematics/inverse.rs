@@ -44,6 +44,8 @@ impl Default for IkOptions {
 const LAMBDA_START: f64 = 1e-3;
 const LAMBDA_MIN: f64 = 1e-12;
 const LAMBDA_MAX: f64 = 1e8;
+/// Steps taken after the tolerance is met, while they still reduce the error.
+const POLISH_STEPS: usize = 2;
 
 /// Where one attempt ended.
 struct Attempt {
@@ -54,7 +56,8 @@ struct Attempt {
 
 impl Robot {
     /// A joint vector (rad and mm) that places the TCP (`flange_T_tcp` on the flange) at
-    /// `base_T_tcp` in the base frame, inside the joint limits.
+    /// `base_T_tcp` in the base frame, inside the joint limits (mimic joints inside theirs).
+    /// Once within the tolerances, up to two more steps take the error down to rounding.
     ///
     /// The first attempt starts at `seed_q` (clamped into the limits), so the answer is the
     /// solution near it when there is one; if it fails, up to `options.restarts` attempts
@@ -71,8 +74,8 @@ impl Robot {
         if !finite(base_T_tcp) || !finite(flange_T_tcp) {
             return Err(IkError::NotFiniteTarget);
         }
-        let clamped: Vec<f64> = self
-            .joints
+        let limits = self.effective_limits();
+        let clamped: Vec<f64> = limits
             .iter()
             .zip(seed_q)
             .map(|(l, &v)| l.clamp(v))
@@ -80,28 +83,53 @@ impl Robot {
         self.check_joints(&clamped).map_err(IkError::Seed)?;
 
         let tool = Frame::from_isometry(flange_T_tcp);
+        let reached = |a: &Attempt| {
+            a.position_error <= options.position_tolerance_mm
+                && a.rotation_error <= options.rotation_tolerance_rad
+        };
+        let score = |a: &Attempt| a.position_error / self.scale() + a.rotation_error;
         let mut rng = SplitMix64::new(options.random_seed);
-        let mut best: Option<Attempt> = None;
-        let mut start = clamped;
-        for _ in 0..=options.restarts {
-            let attempt = self.attempt(base_T_tcp, &tool, start, options);
-            if attempt.position_error <= options.position_tolerance_mm
-                && attempt.rotation_error <= options.rotation_tolerance_rad
-            {
-                return Ok(wrap_continuous(&self.joints, attempt.q));
+        let mut best = self.attempt(base_T_tcp, &tool, clamped, &limits, options);
+        for _ in 0..options.restarts {
+            if reached(&best) {
+                break;
             }
-            let score = |a: &Attempt| a.position_error / self.scale() + a.rotation_error;
-            if best.as_ref().is_none_or(|b| score(&attempt) < score(b)) {
-                best = Some(attempt);
+            let start = limits.iter().map(|l| random_in(l, &mut rng)).collect();
+            let attempt = self.attempt(base_T_tcp, &tool, start, &limits, options);
+            if score(&attempt) < score(&best) {
+                best = attempt;
             }
-            start = self.joints.iter().map(|l| random_in(l, &mut rng)).collect();
         }
-        let best = best.expect("at least one attempt ran");
-        Err(IkError::Unreachable {
-            position_error_mm: best.position_error,
-            rotation_error_deg: best.rotation_error.to_degrees(),
-            best: wrap_continuous(&self.joints, best.q),
-        })
+        let done = reached(&best);
+        let q = wrap_continuous(&self.joints, best.q);
+        if done {
+            Ok(q)
+        } else {
+            Err(IkError::Unreachable {
+                position_error_mm: best.position_error,
+                rotation_error_deg: best.rotation_error.to_degrees(),
+                best: q,
+            })
+        }
+    }
+
+    /// The joint vector's limits narrowed so that every mimic joint stays inside its own:
+    /// `lower ≤ multiplier · q + offset ≤ upper` bounds `q` too.
+    fn effective_limits(&self) -> Vec<JointLimit> {
+        let mut limits = self.joints.clone();
+        for driven in &self.driven {
+            let step = &self.steps[driven.step];
+            let m = step.multiplier;
+            if m == 0.0 {
+                continue;
+            }
+            let a = (driven.limit.lower - step.offset) / m;
+            let b = (driven.limit.upper - step.offset) / m;
+            let limit = &mut limits[step.variable];
+            limit.lower = limit.lower.max(a.min(b));
+            limit.upper = limit.upper.min(a.max(b));
+        }
+        limits
     }
 
     /// The length that weighs a rotation error against a position error: one radian counts
@@ -120,38 +148,39 @@ impl Robot {
         target: &Isometry3<f64>,
         tool: &Frame,
         mut q: Vec<f64>,
+        limits: &[JointLimit],
         options: &IkOptions,
     ) -> Attempt {
         let n = self.dof();
         let scale = self.scale();
         let mut jacobian = Matrix6xX::zeros(n);
-        let mut tcp = self.tcp_and_jacobian(&q, tool, &mut jacobian);
+        let tcp = self.tcp_and_jacobian(&q, tool, &mut jacobian);
         let mut error = weighted_error(target, &tcp, scale);
         let mut lambda = LAMBDA_START;
+        let mut polished = 0;
         for _ in 0..options.max_iterations {
             let (position, rotation) = split(&error, scale);
             if position <= options.position_tolerance_mm
                 && rotation <= options.rotation_tolerance_rad
             {
-                break;
+                // Converged: a few more steps (while they help) take the error from the
+                // tolerance down to rounding, as the convergence is quadratic here.
+                polished += 1;
+                if polished > POLISH_STEPS {
+                    break;
+                }
             }
             let mut weighted = jacobian.clone();
             weighted.fixed_rows_mut::<3>(3).scale_mut(scale);
             let normal: DMatrix<f64> = weighted.transpose() * &weighted;
             let gradient: DVector<f64> = weighted.transpose() * error;
-            let largest = normal.diagonal().max().max(f64::MIN_POSITIVE);
             let mut improved = false;
             while lambda <= LAMBDA_MAX {
-                let mut damped = normal.clone();
-                for i in 0..n {
-                    damped[(i, i)] += lambda * (normal[(i, i)] + 1e-9 * largest);
-                }
-                let Some(step) = damped.cholesky().map(|c| c.solve(&gradient)) else {
+                let Some(step) = bounded_step(&q, limits, &normal, &gradient, lambda) else {
                     lambda *= 10.0;
                     continue;
                 };
-                let candidate: Vec<f64> = self
-                    .joints
+                let candidate: Vec<f64> = limits
                     .iter()
                     .zip(q.iter().zip(step.iter()))
                     .map(|(l, (v, d))| l.clamp(v + d))
@@ -160,10 +189,14 @@ impl Robot {
                 let candidate_error = weighted_error(target, &candidate_tcp, scale);
                 if candidate_error.norm_squared() < error.norm_squared() {
                     q = candidate;
-                    tcp = self.tcp_and_jacobian(&q, tool, &mut jacobian);
-                    error = weighted_error(target, &tcp, scale);
+                    self.tcp_and_jacobian(&q, tool, &mut jacobian);
+                    error = candidate_error;
                     lambda = (lambda / 10.0).max(LAMBDA_MIN);
                     improved = true;
+                    break;
+                }
+                if polished > 0 {
+                    // Polishing: one try, no search for a damping that helps at rounding level.
                     break;
                 }
                 lambda *= 10.0;
@@ -177,6 +210,47 @@ impl Robot {
             q,
             position_error,
             rotation_error,
+        }
+    }
+}
+
+/// The damped Gauss-Newton step `(N + λ·(diag N + ε))⁻¹ g` from `q`, with the joints that
+/// sit on a limit and would be pushed past it held still (and the step solved again for
+/// the others), so that a clamped joint does not slow the convergence of the rest.
+fn bounded_step(
+    q: &[f64],
+    limits: &[JointLimit],
+    normal: &DMatrix<f64>,
+    gradient: &DVector<f64>,
+    lambda: f64,
+) -> Option<DVector<f64>> {
+    let n = q.len();
+    let largest = normal.diagonal().max().max(f64::MIN_POSITIVE);
+    let mut held = vec![false; n];
+    loop {
+        let mut damped = normal.clone();
+        let mut g = gradient.clone();
+        for i in 0..n {
+            damped[(i, i)] += lambda * (normal[(i, i)] + 1e-9 * largest);
+            if held[i] {
+                damped.row_mut(i).fill(0.0);
+                damped.column_mut(i).fill(0.0);
+                damped[(i, i)] = 1.0;
+                g[i] = 0.0;
+            }
+        }
+        let step = damped.cholesky()?.solve(&g);
+        let mut changed = false;
+        for (i, limit) in limits.iter().enumerate() {
+            let pushed =
+                (q[i] <= limit.lower && step[i] < 0.0) || (q[i] >= limit.upper && step[i] > 0.0);
+            if pushed && !held[i] {
+                held[i] = true;
+                changed = true;
+            }
+        }
+        if !changed {
+            return Some(step);
         }
     }
 }
