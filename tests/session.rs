@@ -31,6 +31,21 @@ fn new_session(dir: &Path, cell: &Cell, method: &str) -> (Session, PathBuf) {
     (Session::create(&path, start).unwrap(), path)
 }
 
+/// A session of `method` with every touch of its plan, touched with `noise_mm`.
+fn touched_session(
+    dir: &Path,
+    cell: &Cell,
+    method: &str,
+    noise_mm: f64,
+) -> (Session, PathBuf, Operator) {
+    let (mut session, path) = new_session(dir, cell, method);
+    let mut op = Operator::new(cell, noise_mm);
+    while let Target::Touch { .. } = session.target() {
+        op.touch(&mut session);
+    }
+    (session, path, op)
+}
+
 fn result_pose(state: &SessionState, what: &str) -> Isometry3<f64> {
     let view = state.view().expect("a result");
     match what {
@@ -222,11 +237,7 @@ fn tcp() {
 fn noisy_touches_give_residuals_and_a_result_within_the_noise() {
     let cell = cell();
     let dir = tempfile::tempdir().unwrap();
-    let (mut session, _) = new_session(dir.path(), &cell, "circle-datum");
-    let mut op = Operator::new(&cell, 0.05);
-    while let Target::Touch { .. } = session.target() {
-        op.touch(&mut session);
-    }
+    let (session, _, _) = touched_session(dir.path(), &cell, "circle-datum", 0.05);
     let view = session.state().view().unwrap();
     assert!(
         view.residuals.rms > 0.0 && view.residuals.rms < 0.5,
@@ -259,11 +270,7 @@ fn noisy_touches_give_residuals_and_a_result_within_the_noise() {
 fn a_role_full_and_nothing_to_touch_are_refused_clearly() {
     let cell = cell();
     let dir = tempfile::tempdir().unwrap();
-    let (mut session, _) = new_session(dir.path(), &cell, "circle-datum");
-    let mut op = Operator::new(&cell, 0.0);
-    while let Target::Touch { .. } = session.target() {
-        op.touch(&mut session);
-    }
+    let (mut session, _, mut op) = touched_session(dir.path(), &cell, "circle-datum", 0.0);
     // The feature takes one touch only.
     let feature = session.state().plan().role_index("feature").unwrap();
     session.aim(Aim::Extra(feature));
@@ -310,11 +317,7 @@ fn unknown_method_is_refused_with_the_ones_offered() {
 fn replay_reports_a_tampered_result() {
     let cell = cell();
     let dir = tempfile::tempdir().unwrap();
-    let (mut session, path) = new_session(dir.path(), &cell, "three-point");
-    let mut op = Operator::new(&cell, 0.0);
-    while let Target::Touch { .. } = session.target() {
-        op.touch(&mut session);
-    }
+    let (session, path, _) = touched_session(dir.path(), &cell, "three-point", 0.0);
     drop(session);
     let text = std::fs::read_to_string(&path).unwrap();
     let lines: Vec<&str> = text.lines().collect();
@@ -337,11 +340,7 @@ fn replay_reports_a_tampered_result() {
 fn points_keep_their_bits_through_the_journal() {
     let cell = cell();
     let dir = tempfile::tempdir().unwrap();
-    let (mut session, path) = new_session(dir.path(), &cell, "three-point");
-    let mut op = Operator::new(&cell, 0.037);
-    while let Target::Touch { .. } = session.target() {
-        op.touch(&mut session);
-    }
+    let (session, path, _) = touched_session(dir.path(), &cell, "three-point", 0.037);
     let live = session.state().touches().to_vec();
     let back =
         SessionState::from_events(&teach_station::session::journal::read(&path).unwrap().events)
@@ -382,7 +381,7 @@ fn run(args: &[&str]) -> (bool, String, String) {
 #[test]
 fn demo_runs_every_recorded_session_through_upload_and_replays_it() {
     let dir = tempfile::tempdir().unwrap();
-    for method in teach_station::session::setup::METHODS {
+    for method in teach_station::session::method_names() {
         let journal = dir.path().join(format!("{method}.jsonl"));
         let j = journal.to_str().unwrap();
         let (ok, out, err) = run(&["demo", "--method", method, "--journal", j]);

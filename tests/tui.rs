@@ -81,25 +81,33 @@ fn screen(model: &Model, width: u16, height: u16) -> String {
         .join("\n")
 }
 
+/// Asserts that the screen shows every one of `needles`.
+fn assert_shows(text: &str, needles: &[&str]) {
+    for needle in needles {
+        assert!(text.contains(needle), "missing {needle:?} in\n{text}");
+    }
+}
+
 #[test]
 fn method_screen_lists_methods_cell_and_keys() {
     let dir = tempfile::tempdir().unwrap();
     let model = model(&dir.path().join("j.jsonl"));
     let text = screen(&model, 160, 50);
-    for needle in [
-        "Choose the method",
-        "three-point",
-        "circle-datum",
-        "tcp",
-        "test cell",
-        "modbus-tcp 127.0.0.1:1502",
-        "joint_1",
-        "user frame 3",
-        "Enter",
-        "quit",
-    ] {
-        assert!(text.contains(needle), "missing {needle:?} in\n{text}");
-    }
+    assert_shows(
+        &text,
+        &[
+            "Choose the method",
+            "three-point",
+            "circle-datum",
+            "tcp",
+            "test cell",
+            "modbus-tcp 127.0.0.1:1502",
+            "joint_1",
+            "user frame 3",
+            "Enter",
+            "quit",
+        ],
+    );
     assert!(text.contains("▶ three-point"), "{text}");
 }
 
@@ -115,22 +123,23 @@ fn choosing_a_method_opens_the_teach_screen() {
     assert!(journal.exists());
     update(&mut model, Msg::Sample(sample(1, 0.0)));
     let text = screen(&model, 160, 50);
-    for needle in [
-        "method circle-datum",
-        "Touch circle #1 (of 3+)",
-        "bore or boss edge",
-        "circle #3",
-        "feature #1",
-        "arm: moving",
-        "joint_6",
-        "TCP X   812.500",
-        "no result yet",
-        "capture",
-        "redo",
-        "upload",
-    ] {
-        assert!(text.contains(needle), "missing {needle:?} in\n{text}");
-    }
+    assert_shows(
+        &text,
+        &[
+            "method circle-datum",
+            "Touch circle #1 (of 3+)",
+            "bore or boss edge",
+            "circle #3",
+            "feature #1",
+            "arm: moving",
+            "joint_6",
+            "TCP X   812.500",
+            "no result yet",
+            "capture",
+            "redo",
+            "upload",
+        ],
+    );
     update(&mut model, Msg::Sample(sample(2, 0.3)));
     let text = screen(&model, 160, 50);
     assert!(text.contains("arm: STILL"), "{text}");
@@ -181,19 +190,6 @@ fn every_size_draws_and_small_ones_say_so() {
     assert!(text.contains("quit"), "keys always on screen:\n{text}");
 }
 
-#[test]
-#[ignore = "prints the screen for a look"]
-fn print_teach_screen() {
-    let dir = tempfile::tempdir().unwrap();
-    let mut model = model(&dir.path().join("j.jsonl"));
-    key(&mut model, KeyCode::Down);
-    key(&mut model, KeyCode::Enter);
-    update(&mut model, Msg::Sample(sample(1, 0.0)));
-    update(&mut model, Msg::Sample(sample(2, 1.0)));
-    println!("{}", screen(&model, 160, 50));
-    println!("{}", screen(&model, 80, 24));
-}
-
 /// A model on the example cell (its part, its hidden offset) with a session of `method`.
 fn cell_model(journal: &Path, method: &str) -> (Model, session_support::Operator) {
     let cell = session_support::cell();
@@ -230,23 +226,24 @@ fn result_screen_shows_vendor_formats_residual_bars_and_the_demo_check() {
     let (mut model, mut op) = cell_model(&dir.path().join("j.jsonl"), "circle-datum");
     touch_plan(&mut model, &mut op);
     let text = screen(&model, 160, 50);
-    for needle in [
-        "circle-datum from 5 touches",
-        "measured frame (upload this)",
-        "FANUC   X,Y,Z,W,P,R",
-        "KUKA    X,Y,Z,A,B,C",
-        "ABB     [x,y,z],[q]",
-        "Yaskawa X,Y,Z,Rx,Ry,Rz",
-        "UR      p[x,y,z,r]",
-        "residuals  rms",
-        "Residuals (mm)",
-        "circle #1",
-        "feature #1",
-        "demo check: every part feature within",
-        "Verify: touch origin #1",
-    ] {
-        assert!(text.contains(needle), "missing {needle:?} in\n{text}");
-    }
+    assert_shows(
+        &text,
+        &[
+            "circle-datum from 5 touches",
+            "measured frame (upload this)",
+            "FANUC   X,Y,Z,W,P,R",
+            "KUKA    X,Y,Z,A,B,C",
+            "ABB     [x,y,z],[q]",
+            "Yaskawa X,Y,Z,Rx,Ry,Rz",
+            "UR      p[x,y,z,r]",
+            "residuals  rms",
+            "Residuals (mm)",
+            "circle #1",
+            "feature #1",
+            "demo check: every part feature within",
+            "Verify: touch origin #1",
+        ],
+    );
     assert!(text.contains('█'), "no bars:\n{text}");
     assert!(text.contains("✓ circle #4"), "{text}");
     // The verify touch, then its error on screen.
@@ -286,17 +283,18 @@ fn upload_asks_shows_old_and_new_then_the_read_back() {
     assert!(screen(&model, 160, 50).contains("reading user frame 1"));
     update(&mut model, Msg::OldFrame(Ok(Some(Isometry3::identity()))));
     let text = screen(&model, 160, 50);
-    for needle in [
-        "Upload: confirm",
-        "Write user frame 1",
-        "it holds now",
-        "new",
-        "y: write and verify",
-        " y  write",
-        "cancel",
-    ] {
-        assert!(text.contains(needle), "missing {needle:?} in\n{text}");
-    }
+    assert_shows(
+        &text,
+        &[
+            "Upload: confirm",
+            "Write user frame 1",
+            "it holds now",
+            "new",
+            "y: write and verify",
+            " y  write",
+            "cancel",
+        ],
+    );
     // Any other key does nothing; y writes.
     key(&mut model, KeyCode::Enter);
     assert!(matches!(model.upload, UploadStage::Confirm { .. }));

@@ -10,6 +10,11 @@ use crate::calib::{self, Method};
 /// The key of the measured roles that holds each role's approach direction.
 pub use crate::calib::points_file::{APPROACH_KEY, FLANGE_POSES_KEY};
 
+/// Every method's name, in design.md's order.
+pub fn method_names() -> impl Iterator<Item = &'static str> {
+    Method::ALL.into_iter().map(|m| m.name())
+}
+
 /// The method called `name`.
 pub fn method(name: &str) -> Result<Method, SessionError> {
     Method::ALL

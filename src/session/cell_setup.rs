@@ -8,8 +8,9 @@
 use std::collections::BTreeMap;
 
 use super::calib_bridge;
+use super::calib_bridge::method_names;
 use super::event::{CellRef, KnownPoint, Stillness};
-use super::setup::{METHODS, MethodSetup, Setup};
+use super::setup::{MethodSetup, Setup};
 use crate::cell::Cell;
 
 /// The role of `tcp`: its feature is the fixed point, not a point of the part.
@@ -89,8 +90,7 @@ pub fn setup_of(cell: &Cell, frame_number: u32, stillness: Stillness) -> Setup {
         },
         stillness,
         frame_number,
-        methods: METHODS
-            .iter()
+        methods: method_names()
             .filter_map(|m| method_setup(m, part).map(|s| (m.to_string(), s)))
             .collect(),
     }

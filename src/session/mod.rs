@@ -7,6 +7,7 @@
 
 pub mod arm;
 mod calib_bridge;
+pub use calib_bridge::method_names;
 pub mod cell_setup;
 pub mod demo;
 pub mod error;

@@ -2,18 +2,9 @@
 
 use std::collections::BTreeMap;
 
+use super::calib_bridge::method_names;
 use super::error::SessionError;
 use super::event::{CellRef, JOURNAL_VERSION, KnownPoint, Start, Stillness};
-
-/// Every method, in design.md's order.
-pub const METHODS: [&str; 6] = [
-    "three-point",
-    "four-point",
-    "orthogonal-planes",
-    "circle-datum",
-    "best-fit",
-    "tcp",
-];
 
 /// The nominal part as one method sees it.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -43,7 +34,7 @@ impl Setup {
     /// The method names the cell offers, in the order of design.md's table.
     pub fn method_names(&self) -> Vec<&str> {
         let mut names: Vec<&str> = self.methods.keys().map(String::as_str).collect();
-        names.sort_by_key(|n| METHODS.iter().position(|o| o == n).unwrap_or(METHODS.len()));
+        names.sort_by_key(|n| method_names().position(|o| o == *n));
         names
     }
 
