@@ -395,11 +395,12 @@ fn go_to_target(model: &mut Model) -> Vec<Effect> {
     }
     match model.session.as_ref().and_then(Session::target_feature) {
         Some(feature) => {
-            say(
-                model,
-                Level::Info,
-                format!("moving to {} #{}", feature.role, feature.index + 1),
-            );
+            let what = if feature.verify {
+                feature.role.clone()
+            } else {
+                format!("{} #{}", feature.role, feature.index + 1)
+            };
+            say(model, Level::Info, format!("moving to {what}"));
             vec![Effect::GoTo(feature)]
         }
         None => {
