@@ -456,6 +456,13 @@ fn bad_input_on_the_command_line_is_one_clear_line() {
     let (ok, _, err) = run(&["tui", "--resume", missing.to_str().unwrap()]);
     assert!(!ok && err.contains("missing.jsonl"), "{err}");
 
+    // No terminal (the tests' stdout is a pipe): said so, with the way out.
+    let (ok, _, err) = run(&[]);
+    assert!(
+        !ok && err.contains("needs a terminal") && err.contains("teach-station demo"),
+        "{err}"
+    );
+
     let (ok, _, err) = run(&["tui", "--still-hold=-1"]);
     assert!(!ok && err.contains("--still-hold"), "{err}");
 }

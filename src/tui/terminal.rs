@@ -1,8 +1,9 @@
 //! The terminal: raw mode and the alternate screen on the way in, and always back out.
 //!
 //! Back out on every way the program can end but `kill -9`: a normal return, an error (the
-//! guard's `Drop`), a panic on any thread (a panic hook that restores first, then reports), and
-//! SIGTERM, SIGINT, SIGHUP and SIGQUIT (flags the event loop checks; it then returns normally).
+//! guard's `Drop`), a panic on any thread (a panic hook that restores first, then reports, and
+//! ends the event loop), and SIGTERM, SIGINT, SIGHUP and SIGQUIT (flags the event loop checks;
+//! it then returns normally). Without a terminal it refuses at once, saying so.
 
 use std::io::{self, Stdout, stdout};
 use std::sync::Arc;
@@ -27,9 +28,14 @@ pub struct TerminalGuard {
     stop: Arc<AtomicBool>,
 }
 
+/// Set by the panic hook: a panic on any thread ends the event loop (the terminal is restored
+/// already, so the screen cannot go on).
+static PANICKED: AtomicBool = AtomicBool::new(false);
+
 fn install_panic_hook() {
     let previous = std::panic::take_hook();
     std::panic::set_hook(Box::new(move |info| {
+        PANICKED.store(true, Ordering::Relaxed);
         restore();
         previous(info);
     }));
@@ -38,6 +44,13 @@ fn install_panic_hook() {
 impl TerminalGuard {
     /// Enters raw mode and the alternate screen, installs the panic hook and the signal flags.
     pub fn enter() -> io::Result<Self> {
+        use std::io::IsTerminal;
+        if !io::stdin().is_terminal() || !io::stdout().is_terminal() {
+            return Err(io::Error::other(
+                "the terminal UI needs a terminal on stdin and stdout: run it in one, or run \
+                 `teach-station demo` for the whole pipeline without a terminal",
+            ));
+        }
         let stop = Arc::new(AtomicBool::new(false));
         for signal in [
             signal_hook::consts::SIGTERM,
@@ -70,9 +83,9 @@ impl TerminalGuard {
         &mut self.terminal
     }
 
-    /// Whether a signal asked the program to end.
+    /// Whether a signal asked the program to end, or a thread panicked.
     pub fn stop_requested(&self) -> bool {
-        self.stop.load(Ordering::Relaxed)
+        self.stop.load(Ordering::Relaxed) || PANICKED.load(Ordering::Relaxed)
     }
 }
 
