@@ -380,7 +380,9 @@ impl SessionState {
         else {
             return;
         };
-        let slots = &self.touches[0];
+        let Some(slots) = self.touches.first() else {
+            return;
+        };
         let kept: Vec<serde_json::Value> = points
             .iter()
             .enumerate()
