@@ -147,7 +147,13 @@ fn workflow(method: &str) {
     if let Some(r) = session.state().result() {
         assert_eq!(r.touches, total - 1);
         // Without the touch thrown away, the rest still pair up right (best-fit) and fit.
-        assert_close(&result_pose(session.state(), what), &truth, 1e-6, 1e-9, method);
+        assert_close(
+            &result_pose(session.state(), what),
+            &truth,
+            1e-6,
+            1e-9,
+            method,
+        );
     }
     assert!(
         matches!(op.touch(&mut session), Captured::Touch { role, index: 0 } if role == first.name)
