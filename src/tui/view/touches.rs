@@ -66,7 +66,7 @@ pub fn render(model: &Model, frame: &mut Frame, area: Rect) {
             .style(Style::new().add_modifier(Modifier::UNDERLINED)),
     )
     .block(panel(format!(
-        "Touches {}/{} (Tab selects)",
+        "Touches {} taken, {} needed (Tab selects)",
         state.total_touches(),
         state.plan().roles.iter().map(|r| r.min).sum::<usize>()
     )))
