@@ -1,0 +1,48 @@
+//! The one place the session talks to the calibration core: a method's roles, and `solve`.
+//!
+//! The session hands `solve` design.md's points-file document and keeps the result as the
+//! JSON `solve --json` prints, so that the journal, the screen and `replay` hold one document.
+
+use super::error::SessionError;
+use super::plan::RolePlan;
+use crate::calib::{self, Method};
+
+/// The key of the measured roles that holds each role's approach direction.
+pub use crate::calib::points_file::{APPROACH_KEY, FLANGE_POSES_KEY};
+
+/// Every method's name, in design.md's order.
+pub fn method_names() -> impl Iterator<Item = &'static str> {
+    Method::ALL.into_iter().map(|m| m.name())
+}
+
+/// The method called `name`.
+pub fn method(name: &str) -> Result<Method, SessionError> {
+    Method::ALL
+        .into_iter()
+        .find(|m| m.name() == name)
+        .ok_or_else(|| SessionError::Method(name.to_string()))
+}
+
+/// The roles of a method, in touch order.
+pub fn roles(name: &str) -> Result<Vec<RolePlan>, SessionError> {
+    Ok(method(name)?
+        .roles()
+        .iter()
+        .map(|spec| RolePlan {
+            name: spec.name.to_string(),
+            min: spec.min_points,
+            planned: spec.min_points,
+            max: spec.max_points,
+            hint: spec.hint.to_string(),
+            targets: Vec::new(),
+        })
+        .collect())
+}
+
+/// Solves a points file (design.md's document) and answers design.md's result JSON.
+pub fn solve(points: &serde_json::Value) -> Result<serde_json::Value, SessionError> {
+    let file = calib::points_file::parse(&points.to_string(), "the session's touches")
+        .map_err(|err| SessionError::Solve(err.to_string()))?;
+    let solution = calib::solve(&file).map_err(|err| SessionError::Solve(err.to_string()))?;
+    serde_json::to_value(&solution).map_err(|err| SessionError::Solve(err.to_string()))
+}
