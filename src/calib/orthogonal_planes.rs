@@ -197,7 +197,7 @@ fn joint(staged: Isometry3<f64>, faces: [&[Point3<f64>]; 3]) -> Isometry3<f64> {
                 let v = p.coords - o;
                 let c = n.cross(&v);
                 let j = Vector6::new(-n.x, -n.y, -n.z, c.x, c.y, c.z);
-                jtj += j * j.transpose();
+                jtj.ger(1.0, &j, &j, 1.0);
                 jtr += j * n.dot(&v);
             }
         }
