@@ -254,6 +254,38 @@ fn result_screen_shows_vendor_formats_residual_bars_and_the_demo_check() {
 }
 
 #[test]
+fn result_screen_shows_how_far_to_trust_the_result() {
+    let dir = tempfile::tempdir().unwrap();
+    let (mut model, mut op) = cell_model(&dir.path().join("j.jsonl"), "circle-datum");
+    touch_plan(&mut model, &mut op);
+    let text = screen(&model, 160, 50);
+    assert_shows(
+        &text,
+        &[
+            "95%  origin ±",
+            "rotation ±",
+            "(noise 0.050 mm)",
+            "touch check: all 4 touches fit the others",
+        ],
+    );
+    // The verify touch against its 95% bound.
+    touch(&mut model, &mut op);
+    let text = screen(&model, 160, 50);
+    assert!(text.contains("the 95% bound"), "{text}");
+    // One touch per role: the guidance says what helps most.
+    let (mut model, mut op) = cell_model(&dir.path().join("p.jsonl"), "three-point");
+    touch_plan(&mut model, &mut op);
+    assert_shows(
+        &screen(&model, 160, 50),
+        &["to gain most: origin: touch origin once more"],
+    );
+    // The tool: its offset and the fixed point.
+    let (mut model, mut op) = cell_model(&dir.path().join("t.jsonl"), "tcp");
+    touch_plan(&mut model, &mut op);
+    assert_shows(&screen(&model, 160, 50), &["95%  tool ±", "fixed point ±"]);
+}
+
+#[test]
 fn redo_from_the_list_asks_for_the_touch_again() {
     let dir = tempfile::tempdir().unwrap();
     let (mut model, mut op) = cell_model(&dir.path().join("j.jsonl"), "three-point");

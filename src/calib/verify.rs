@@ -82,11 +82,28 @@ pub fn verify(
     let u = uncertainty(&solution.uncertainty)?;
     let delta = solution.base_correction.isometry("base_correction")?;
     let base_T_measured = solution.measured_frame.isometry("measured_frame")?;
-    let predicted = delta * nominal;
+    Ok(verify_point(
+        u,
+        &base_T_measured,
+        name,
+        &(delta * nominal),
+        touched,
+    ))
+}
+
+/// A verify touch against a point the result predicts (base, mm): the frame's uncertainty
+/// `u` carried to `predicted` through `base_T_measured`, plus the touch's noise.
+pub fn verify_point(
+    u: &Uncertainty,
+    base_T_measured: &Isometry3<f64>,
+    name: &str,
+    predicted: &Point3<f64>,
+    touched: &Point3<f64>,
+) -> VerifyCheck {
     let j = point_jacobian(&(predicted - Point3::from(base_T_measured.translation.vector)));
     let spread =
         j * u.matrix() * j.transpose() + Matrix3::identity() * (u.touch_noise * u.touch_noise);
-    Ok(check(name, predicted, *touched, spread))
+    check(name, *predicted, *touched, spread)
 }
 
 /// A verify touch of a tool result: a new flange pose `base_T_flange` that puts the tip on
@@ -98,8 +115,25 @@ pub fn verify_tool(
 ) -> Result<VerifyCheck, CalibError> {
     let u = uncertainty(&solution.uncertainty)?;
     let tool = solution.tool.isometry("tool")?;
-    let tip = base_T_flange * Point3::from(tool.translation.vector);
-    let fixed = Point3::from(solution.fixed_point);
+    Ok(verify_tool_pose(
+        u,
+        &tool,
+        &Point3::from(solution.fixed_point),
+        name,
+        base_T_flange,
+    ))
+}
+
+/// A verify touch of a tool `flange_T_tcp` (uncertainty `u`) on the fixed point `fixed`
+/// from the flange pose `base_T_flange`.
+pub fn verify_tool_pose(
+    u: &Uncertainty,
+    flange_T_tcp: &Isometry3<f64>,
+    fixed: &Point3<f64>,
+    name: &str,
+    base_T_flange: &Isometry3<f64>,
+) -> VerifyCheck {
+    let tip = base_T_flange * Point3::from(flange_T_tcp.translation.vector);
     // tip - fixed = R t + p - P: its Jacobian in (t, P) is [R, -I].
     let r = base_T_flange.rotation.to_rotation_matrix().into_inner();
     let mut j = Matrix3x6::zeros();
@@ -108,5 +142,5 @@ pub fn verify_tool(
         .copy_from(&(-Matrix3::identity()));
     let spread =
         j * u.matrix() * j.transpose() + Matrix3::identity() * (u.touch_noise * u.touch_noise);
-    Ok(check(name, fixed, tip, spread))
+    check(name, *fixed, tip, spread)
 }

@@ -6,6 +6,11 @@
 use nalgebra::{Isometry3, Point3};
 use serde::Deserialize;
 
+use super::event::Verify;
+use crate::calib::guidance::Guidance;
+use crate::calib::outliers::Outliers;
+use crate::calib::verify::{verify_point, verify_tool_pose};
+use crate::calib::{Uncertainty, VerifyCheck};
 use crate::pose::isometry_from_rows;
 
 /// A frame in the result: a 4x4 row-major matrix in mm.
@@ -97,6 +102,15 @@ pub struct ResultView {
     /// Warnings.
     #[serde(default)]
     pub warnings: Vec<Warning>,
+    /// How far the result can be trusted (absent from results of older versions).
+    #[serde(default)]
+    pub uncertainty: Option<Uncertainty>,
+    /// The touch test of an over-determined set.
+    #[serde(default)]
+    pub outliers: Option<Outliers>,
+    /// Where to touch to gain the most.
+    #[serde(default)]
+    pub guidance: Vec<Guidance>,
 }
 
 /// A result that does not say what the session needs.
@@ -136,5 +150,30 @@ impl ResultView {
     /// Where the result says a nominal point (base, mm) really is: moved by the base correction.
     pub fn predict(&self, nominal: &Point3<f64>) -> Result<Point3<f64>, ResultViewError> {
         Ok(self.base_correction()? * nominal)
+    }
+
+    /// A verify touch against the 95% bound the result's uncertainty and the touch noise
+    /// give; `None` for a result without uncertainty.
+    pub fn verify_check(&self, verify: &Verify) -> Option<VerifyCheck> {
+        let u = self.uncertainty.as_ref()?;
+        match self.fixed_point {
+            Some(fixed) => {
+                let flange = isometry_from_rows(&verify.touch.flange, "flange").ok()?;
+                Some(verify_tool_pose(
+                    u,
+                    &self.tool().ok()?,
+                    &Point3::from(fixed),
+                    &verify.name,
+                    &flange,
+                ))
+            }
+            None => Some(verify_point(
+                u,
+                &self.measured_frame().ok()?,
+                &verify.name,
+                &Point3::from(verify.expected),
+                &Point3::from(verify.touch.tcp),
+            )),
+        }
     }
 }

@@ -1,5 +1,5 @@
-//! The result: the frame in every vendor's format, the figures, verify touches, warnings and
-//! the last upload.
+//! The result: the frame in every vendor's format, the figures and how far to trust them,
+//! verify touches against their bound, warnings and the last upload.
 
 use ratatui::Frame;
 use ratatui::layout::Rect;
@@ -56,6 +56,7 @@ pub fn render(model: &Model, frame: &mut Frame, area: Rect) {
                 view.method, result.touches
             ))];
             lines.extend(frame_lines(view));
+            lines.extend(super::quality::lines(view));
             if let Some(check) = model
                 .cell
                 .hidden
@@ -82,8 +83,16 @@ pub fn render(model: &Model, frame: &mut Frame, area: Rect) {
         _ => vec![Line::from("no result yet")],
     };
     for v in state.verifies() {
+        let bound = state
+            .view()
+            .and_then(|view| view.verify_check(v))
+            .map(|c| {
+                let verdict = if c.within { "within" } else { "OUTSIDE" };
+                format!(" ({verdict} the 95% bound {:.3} mm)", c.bound_95)
+            })
+            .unwrap_or_default();
         lines.push(Line::from(Span::styled(
-            format!("verify {}: {:.3} mm off", v.name, v.error),
+            format!("verify {}: {:.3} mm off{bound}", v.name, v.error),
             Style::new().fg(Color::Cyan),
         )));
     }
