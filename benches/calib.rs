@@ -1,5 +1,6 @@
-//! Benchmarks of the calibration core: best-fit on a million pairs, and each small method on
-//! a typical touch set. `cargo bench --bench calib -- --warm-up-time 1 --measurement-time 3`.
+//! Benchmarks of the calibration core: best-fit on a million pairs, each small method on a
+//! typical touch set, and the quality figures (full `solve` with uncertainty, touch test and
+//! guidance; robust best-fit). `cargo bench --bench calib -- --warm-up-time 1 --measurement-time 3`.
 //!
 //! `best_fit_cpu/1000000` times the same best-fit in CPU time of the benchmark thread
 //! rather than wall time: on a machine shared with other jobs, wall time also counts the
@@ -15,7 +16,8 @@ use nalgebra::{Isometry3, Point3, Translation3, Vector3};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use teach_station::calib::{
-    best_fit, circle_datum, four_point, orthogonal_planes, tcp, three_point,
+    self, Layout, Method, best_fit, circle_datum, four_point, orthogonal_planes, points_file,
+    robust, stats, tcp, three_point, uncertainty,
 };
 use teach_station::pose::from_fanuc;
 
@@ -163,7 +165,93 @@ fn small_methods(c: &mut Criterion) {
     c.bench_function("tcp", |b| b.iter(|| tcp::tool(black_box(&poses)).unwrap()));
 }
 
-criterion_group!(benches, best_fit_bench, small_methods);
+/// The quality figures (issue 6): `solve` of every example file with its uncertainty,
+/// touch test and guidance; the first-order covariance alone; robust best-fit; the 95%
+/// radius of a 3D Gaussian; the covariance of a million-pair best-fit.
+fn quality(c: &mut Criterion) {
+    let mut group = c.benchmark_group("solve");
+    for name in [
+        "three-point",
+        "four-point",
+        "orthogonal-planes",
+        "circle-datum",
+        "best-fit",
+        "tcp",
+    ] {
+        let path = format!("{}/config/examples/{name}.json", env!("CARGO_MANIFEST_DIR"));
+        let text = std::fs::read_to_string(&path).unwrap();
+        let file = points_file::parse(&text, &path).unwrap();
+        group.bench_function(name, |b| b.iter(|| calib::solve(black_box(&file)).unwrap()));
+    }
+    group.finish();
+
+    let t = placement();
+    let layout = Layout::frame(
+        Method::OrthogonalPlanes,
+        vec![
+            (
+                "plane_1",
+                [p(-50., -50., 0.), p(-350., -60., 0.), p(-200., -250., 0.)]
+                    .map(|q| t * q)
+                    .to_vec(),
+            ),
+            (
+                "plane_2",
+                [p(0., -40., -30.), p(0., -260., -35.)]
+                    .map(|q| t * q)
+                    .to_vec(),
+            ),
+            ("plane_3", vec![t * p(-150., 0., -40.)]),
+        ],
+        None,
+    );
+    c.bench_function("covariance/orthogonal_planes", |b| {
+        b.iter(|| uncertainty::covariance(black_box(&layout), 0.05).unwrap())
+    });
+
+    let mut rng = StdRng::seed_from_u64(5);
+    let truth = from_fanuc([1.2, -0.8, 0.3, 0.3, -0.2, 0.5]);
+    let nominal: Vec<Point3<f64>> = (0..100)
+        .map(|_| {
+            t * p(
+                rng.random_range(0.0..800.0),
+                rng.random_range(0.0..600.0),
+                rng.random_range(-200.0..0.0),
+            )
+        })
+        .collect();
+    let measured: Vec<Point3<f64>> = nominal
+        .iter()
+        .enumerate()
+        .map(|(i, q)| {
+            let gross = if i % 10 == 3 {
+                Vector3::new(5.0, -3.0, 8.0)
+            } else {
+                Vector3::zeros()
+            };
+            truth * q + gross + Vector3::from_fn(|_, _| rng.random_range(-0.05..0.05))
+        })
+        .collect();
+    c.bench_function("robust_best_fit/100", |b| {
+        b.iter(|| robust::inliers(black_box(&nominal), &measured, 0.05).unwrap())
+    });
+
+    let spread = nalgebra::Matrix3::from_diagonal(&Vector3::new(0.01, 0.004, 0.0002));
+    c.bench_function("norm_quantile_95", |b| {
+        b.iter(|| stats::norm_quantile(black_box(&spread), 0.95))
+    });
+
+    let (nominal, measured) = million_pairs();
+    let layout = Layout::best_fit(nominal, measured, Isometry3::identity());
+    let fitted = layout.fit().unwrap();
+    let mut group = c.benchmark_group("covariance_best_fit");
+    group.bench_with_input(BenchmarkId::from_parameter(layout.len()), &(), |b, _| {
+        b.iter(|| uncertainty::covariance_of(black_box(&layout), &fitted, 0.05).unwrap())
+    });
+    group.finish();
+}
+
+criterion_group!(benches, best_fit_bench, small_methods, quality);
 criterion_group! {
     name = cpu_benches;
     config = Criterion::default().with_measurement(ThreadCpuTime);
