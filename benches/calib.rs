@@ -81,8 +81,18 @@ impl Measurement for ThreadCpuTime {
 fn million_pairs() -> (Vec<Point3<f64>>, Vec<Point3<f64>>) {
     let n = 1_000_000;
     let mut rng = StdRng::seed_from_u64(1);
-    let truth = from_fanuc([1.2, -0.8, 0.3, 0.3, -0.2, 0.5]);
-    let nominal: Vec<Point3<f64>> = (0..n)
+    let truth = motion();
+    let nominal = part_points(&mut rng, n);
+    let measured: Vec<Point3<f64>> = nominal
+        .iter()
+        .map(|q| truth * q + Vector3::from_fn(|_, _| rng.random_range(-0.05..0.05)))
+        .collect();
+    (nominal, measured)
+}
+
+/// `n` random points of a part 800 x 600 x 200 mm at [`placement`].
+fn part_points(rng: &mut StdRng, n: usize) -> Vec<Point3<f64>> {
+    (0..n)
         .map(|_| {
             placement()
                 * p(
@@ -91,12 +101,12 @@ fn million_pairs() -> (Vec<Point3<f64>>, Vec<Point3<f64>>) {
                     rng.random_range(-200.0..0.0),
                 )
         })
-        .collect();
-    let measured: Vec<Point3<f64>> = nominal
-        .iter()
-        .map(|q| truth * q + Vector3::from_fn(|_, _| rng.random_range(-0.05..0.05)))
-        .collect();
-    (nominal, measured)
+        .collect()
+}
+
+/// The small motion of the real part from the nominal one in every best-fit bench.
+fn motion() -> Isometry3<f64> {
+    from_fanuc([1.2, -0.8, 0.3, 0.3, -0.2, 0.5])
 }
 
 /// `best_fit/1000000` (or another group name) in the measurement `c` uses.
@@ -170,14 +180,7 @@ fn small_methods(c: &mut Criterion) {
 /// radius of a 3D Gaussian; the covariance of a million-pair best-fit.
 fn quality(c: &mut Criterion) {
     let mut group = c.benchmark_group("solve");
-    for name in [
-        "three-point",
-        "four-point",
-        "orthogonal-planes",
-        "circle-datum",
-        "best-fit",
-        "tcp",
-    ] {
+    for name in Method::ALL.map(|m| m.name()) {
         let path = format!("{}/config/examples/{name}.json", env!("CARGO_MANIFEST_DIR"));
         let text = std::fs::read_to_string(&path).unwrap();
         let file = points_file::parse(&text, &path).unwrap();
@@ -210,16 +213,8 @@ fn quality(c: &mut Criterion) {
     });
 
     let mut rng = StdRng::seed_from_u64(5);
-    let truth = from_fanuc([1.2, -0.8, 0.3, 0.3, -0.2, 0.5]);
-    let nominal: Vec<Point3<f64>> = (0..100)
-        .map(|_| {
-            t * p(
-                rng.random_range(0.0..800.0),
-                rng.random_range(0.0..600.0),
-                rng.random_range(-200.0..0.0),
-            )
-        })
-        .collect();
+    let truth = motion();
+    let nominal = part_points(&mut rng, 100);
     let measured: Vec<Point3<f64>> = nominal
         .iter()
         .enumerate()

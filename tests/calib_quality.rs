@@ -857,3 +857,34 @@ fn tcp_result_has_tip_errors_and_uncertainty() {
     let v = calib::verify_tool(solution.tool().unwrap(), "again", &pose).unwrap();
     assert!(v.distance < v.bound_95 * 2.0, "{v:?}");
 }
+
+/// `teach-station solve` prints the figures: JSON with `--json`, the report without.
+#[test]
+fn the_cli_prints_the_figures() {
+    let run = |json: bool| {
+        let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_teach-station"));
+        cmd.args(["solve", "--input", "config/examples/best-fit.json"])
+            .current_dir(env!("CARGO_MANIFEST_DIR"));
+        if json {
+            cmd.arg("--json");
+        }
+        let out = cmd.output().unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let out: Value = serde_json::from_str(&run(true)).unwrap();
+    assert_eq!(out["uncertainty"]["origin_95"].as_array().unwrap().len(), 3);
+    assert_eq!(out["outliers"]["tested"], 8);
+    let text = run(false);
+    for part in [
+        "Uncertainty (95%",
+        "Touch check     8 touches tested",
+        "worst        points[",
+    ] {
+        assert!(text.contains(part), "no {part:?} in\n{text}");
+    }
+}

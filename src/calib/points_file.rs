@@ -655,6 +655,32 @@ mod tests {
         assert_eq!(back, file);
     }
 
+    #[test]
+    fn quality_settings_read_and_write_back() {
+        let text = GOOD.replacen(
+            "\"units\": \"mm\",",
+            "\"units\": \"mm\", \"touch_noise\": 0.03, \"robust\": true, \
+             \"check_points\": {\"weld_end\": [700, 300, 0]},",
+            1,
+        );
+        let file = parse(&text, "p.json").unwrap();
+        assert_eq!(file.touch_noise, Some(0.03));
+        assert!(file.robust);
+        assert_eq!(file.check_points["weld_end"], [700.0, 300.0, 0.0]);
+        assert_eq!(parse(&to_json(&file), "again.json").unwrap(), file);
+        let plain = parse(GOOD, "p.json").unwrap();
+        assert!(!to_json(&plain).contains("touch_noise") && !to_json(&plain).contains("robust"));
+        let e = error(&text.replace("0.03", "0"));
+        assert!(e.contains("touch_noise: 0 is not a touch noise"), "{e}");
+        let e = error(&text.replace("[700, 300, 0]", "[700, NaN, 0]"));
+        assert!(e.contains("NaN"), "{e}");
+        let e = error(&text.replace(
+            "\"weld_end\": [700, 300, 0]",
+            "\"a\": [1, 2, 3], \"a\": [1, 2, 3]",
+        ));
+        assert!(e.contains("check_points.a: given twice"), "{e}");
+    }
+
     fn error(text: &str) -> String {
         parse(text, "p.json").unwrap_err().to_string()
     }
