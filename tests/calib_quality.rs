@@ -851,6 +851,11 @@ fn tcp_result_has_tip_errors_and_uncertainty() {
     let u = &out["uncertainty"];
     assert!(u["rotation_95"].is_null() && u["fixed_point_95"].as_array().unwrap().len() == 3);
     assert!(u["noise_estimate"]["dof"] == 9);
+    // The core's position gain is the exact amplification: 1/sqrt(λmin) of the same normal
+    // matrix.
+    let gain = out["quality"]["position_gain"].as_f64().unwrap();
+    let amp = u["amplification"]["origin_mm_per_mm"].as_f64().unwrap();
+    assert!((gain / amp - 1.0).abs() < 1e-9, "{gain} vs {amp}");
     // Verify the tool from a new pose.
     let solution: Solution = serde_json::from_value(out).unwrap();
     let pose = layout.flange_poses()[2];
