@@ -26,7 +26,7 @@
 //! covariance, 95% half-widths, bounds at named check points, the geometry figure),
 //! [`outliers`] (the touch that does not fit the others, with the result without it),
 //! [`robust`] (best-fit with gross outliers), [`guidance`] (which touch to move, by how much
-//! it helps), [`verify`] (a verify touch against its predicted bound), tied together by
+//! it helps), [`verify`](mod@verify) (a verify touch against its predicted bound), tied together by
 //! [`assess`]; [`cramer_rao`] gives the best any estimator could do with a layout, and
 //! [`stats`] the distributions behind the tests.
 

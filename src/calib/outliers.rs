@@ -3,8 +3,8 @@
 //!
 //! **The test.** Each touch whose role has more than its minimum is left out in turn; the
 //! others are fitted by the method itself, and the left-out touch's deviation from the
-//! features of that fit (see [`features`](super::features): the components its feature
-//! constrains) is compared with its predicted spread: the touch's own noise plus the
+//! features of that fit (the components its feature constrains: a repeated point 3, a
+//! line 2, a plane 1, a circle 2) is compared with its predicted spread: the touch's own noise plus the
 //! uncertainty of the fit of the others, propagated to first order. The statistic
 //! `dᵀ V⁻¹ d` is chi-square with as many degrees of freedom as the feature constrains (a
 //! deleted, studentised residual). For best-fit and tcp, linear least squares, the same
