@@ -227,8 +227,11 @@ fn outlier_lines(out: &mut String, o: &Outliers) {
         line(
             out,
             &format!(
-                "  worst        {}[{}]: {:.3} mm off (p = {:.2e}): {verdict}",
-                w.role, w.index, w.deviation, w.p_value
+                "  worst        {}[{}]: {:.3} mm off (p = {}): {verdict}",
+                w.role,
+                w.index,
+                w.deviation,
+                probability(w.p_value)
             ),
         );
     }
@@ -257,6 +260,15 @@ fn outlier_lines(out: &mut String, o: &Outliers) {
         );
     }
     line(out, "");
+}
+
+/// A probability: two decimals, or two significant digits below 0.01.
+fn probability(p: f64) -> String {
+    if p >= 0.01 {
+        format!("{p:.2}")
+    } else {
+        format!("{p:.1e}")
+    }
 }
 
 fn robust_lines(out: &mut String, r: &RobustFit) {
