@@ -199,11 +199,11 @@ fn uncertainty_lines(out: &mut String, u: &Uncertainty, tool: bool) {
         item(
             "noise",
             format!(
-                "the residuals show {:.3} mm one sigma ({} degree{} of freedom, p = {:.2})",
+                "the residuals show {:.3} mm one sigma ({} degree{} of freedom, p = {})",
                 n.sigma,
                 n.dof,
                 if n.dof == 1 { "" } else { "s" },
-                n.p_value
+                probability(n.p_value)
             ),
         );
     }
