@@ -242,6 +242,27 @@ fn tcp() {
 }
 
 #[test]
+fn the_cells_touch_noise_sets_the_results_uncertainty() {
+    let cell = cell();
+    let dir = tempfile::tempdir().unwrap();
+    let (session, path, _) = touched_session(dir.path(), &cell, "three-point", 0.0);
+    let sigma = cell.file.touch.noise_mm;
+    assert_eq!(session.state().start().touch_noise, Some(sigma));
+    assert_eq!(session.state().points_file()["touch_noise"], sigma);
+    let u = session
+        .state()
+        .view()
+        .unwrap()
+        .uncertainty
+        .as_ref()
+        .unwrap();
+    assert_eq!(u.touch_noise, sigma);
+    // The journal carries it, so a resumed session propagates the same noise.
+    let resumed = Session::resume(&path).unwrap();
+    assert_eq!(resumed.state().start().touch_noise, Some(sigma));
+}
+
+#[test]
 fn noisy_touches_give_residuals_and_a_result_within_the_noise() {
     let cell = cell();
     let dir = tempfile::tempdir().unwrap();

@@ -34,6 +34,7 @@ fn setup() -> Setup {
             hold_s: 0.2,
         },
         frame_number: 3,
+        touch_noise: None,
         methods,
     }
 }

@@ -90,6 +90,7 @@ pub fn setup_of(cell: &Cell, frame_number: u32, stillness: Stillness) -> Setup {
         },
         stillness,
         frame_number,
+        touch_noise: Some(cell.file.touch.noise_mm),
         methods: method_names()
             .filter_map(|m| method_setup(m, part).map(|s| (m.to_string(), s)))
             .collect(),

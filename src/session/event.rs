@@ -114,6 +114,11 @@ pub struct Start {
     pub stillness: Stillness,
     /// The user frame number the result is uploaded to.
     pub frame_number: u32,
+    /// One sigma of a touch per axis (mm), from the cell: the uncertainty of the result is
+    /// propagated from it. Absent in journals written before it was recorded (then the
+    /// calibration core's default applies).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub touch_noise: Option<f64>,
 }
 
 /// Everything the station knew at the moment of a touch.

@@ -291,6 +291,7 @@ mod tests {
             verify_points: vec![],
             stillness: Stillness::default(),
             frame_number: 1,
+            touch_noise: None,
         })
     }
 

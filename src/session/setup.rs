@@ -26,6 +26,8 @@ pub struct Setup {
     pub stillness: Stillness,
     /// The user frame number results are uploaded to.
     pub frame_number: u32,
+    /// One sigma of a touch per axis (mm), as the cell states it; `None`: the default.
+    pub touch_noise: Option<f64>,
     /// The methods the cell offers, by name, each with its nominal part.
     pub methods: BTreeMap<String, MethodSetup>,
 }
@@ -57,6 +59,7 @@ impl Setup {
             verify_points: part.verify_points.clone(),
             stillness: self.stillness,
             frame_number: self.frame_number,
+            touch_noise: self.touch_noise,
         })
     }
 }

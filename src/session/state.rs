@@ -353,6 +353,9 @@ impl SessionState {
         let mut doc = serde_json::Map::new();
         doc.insert("method".into(), self.start.method.clone().into());
         doc.insert("units".into(), "mm".into());
+        if let Some(sigma) = self.start.touch_noise {
+            doc.insert("touch_noise".into(), sigma.into());
+        }
         for (key, value) in &self.start.nominal {
             doc.insert(key.clone(), value.clone());
         }
