@@ -3,6 +3,7 @@
 use std::ops::Range;
 
 use super::number::Number;
+use super::scan::is_ident_char;
 
 /// A number of a pose in the text: where it is and what it says.
 #[derive(Debug, Clone, PartialEq)]
@@ -67,12 +68,22 @@ impl<'a> Splice<'a> {
             "replacements out of order"
         );
         copy(&mut self.out, self.src, self.copied_to..field.span.start);
+        let at = self.out.len();
         field.number.rewrite(
             &mut self.out,
             &self.src[field.span.clone()],
             value,
             decimals,
         );
+        // A number that starts with a sign or a point may sit right after a name (KRL
+        // `{X.5,Y-2,...}`); written with a leading digit it must not become part of the name
+        // (`X12.5`), so a space goes between them.
+        if at > 0
+            && is_ident_char(self.out[at - 1])
+            && self.out.get(at).is_some_and(u8::is_ascii_digit)
+        {
+            self.out.insert(at, b' ');
+        }
         self.copied_to = field.span.end;
     }
 

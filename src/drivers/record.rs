@@ -103,23 +103,29 @@ pub fn read_recording(path: &Path) -> Result<Vec<RecordLine>, RecordError> {
         path: name.clone(),
         source,
     })?;
+    parse_recording(std::io::BufReader::new(file), &name)
+}
+
+/// Reads every line of a recording from `input` (blank lines are skipped); `name` names it
+/// in errors. [`read_recording`] reads a file with it; the fuzz target feeds it bytes.
+pub fn parse_recording(input: impl BufRead, name: &str) -> Result<Vec<RecordLine>, RecordError> {
     let mut lines = Vec::new();
-    for (i, text) in std::io::BufReader::new(file).lines().enumerate() {
+    for (i, text) in input.lines().enumerate() {
         let text = text.map_err(|source| RecordError::Io {
-            path: name.clone(),
+            path: name.to_string(),
             source,
         })?;
         if text.trim().is_empty() {
             continue;
         }
         let line: RecordLine = serde_json::from_str(&text).map_err(|e| RecordError::Line {
-            path: name.clone(),
+            path: name.to_string(),
             line: i + 1,
             message: e.to_string(),
         })?;
         if let Some(j) = line.joints.iter().position(|v| !v.is_finite()) {
             return Err(RecordError::Line {
-                path: name.clone(),
+                path: name.to_string(),
                 line: i + 1,
                 message: format!("joint {} is not a finite number", j + 1),
             });

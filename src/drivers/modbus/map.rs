@@ -277,7 +277,8 @@ impl JointMap {
             return Err(DriverError::config("joints.count must be at least 1"));
         }
         let start = usize::from(self.start);
-        let mut end = start + self.count * self.encoding.width();
+        // Saturating: a count from the cell file may be anything, and then fails below.
+        let mut end = start.saturating_add(self.count.saturating_mul(self.encoding.width()));
         let mut first = start;
         if let Some(rev) = self.revolutions {
             if self.encoding.width() != 1 {
@@ -286,7 +287,7 @@ impl JointMap {
                 ));
             }
             first = first.min(usize::from(rev));
-            end = end.max(usize::from(rev) + self.count);
+            end = end.max(usize::from(rev).saturating_add(self.count));
         }
         let count = end - first;
         if count > MAX_READ_REGISTERS || end > 65536 {
@@ -324,13 +325,15 @@ impl JointMap {
                     let turns = f64::from(words[at(usize::from(rev) + i)] as i16);
                     value += turns * self.turn();
                 }
-                if !value.is_finite() {
+                // Checked in internal units: a huge value in m or deg may overflow on the way.
+                let internal = self.unit.to_internal(value);
+                if !internal.is_finite() {
                     return Err(DriverError::NotFinite {
                         what: format!("joint {} (register {register})", i + 1),
                         value,
                     });
                 }
-                Ok(self.unit.to_internal(value))
+                Ok(internal)
             })
             .collect()
     }
@@ -386,10 +389,11 @@ impl FrameMap {
         Ok(words)
     }
 
-    /// The frame's numbers held in `words`.
+    /// The frame's numbers held in `words` (a peer's reply: registers left over after the
+    /// last whole number are not one, and [`FrameFormat::from_wire`] then finds too few).
     pub fn decode(&self, words: &[u16]) -> Vec<f64> {
         words
-            .chunks(self.encoding.width())
+            .chunks_exact(self.encoding.width())
             .map(|w| self.encoding.decode(w))
             .collect()
     }

@@ -15,7 +15,10 @@ pub mod transport;
 
 use std::time::{Duration, SystemTime};
 
-use tokio_modbus::client::{Context, Reader, Writer};
+use std::borrow::Cow;
+
+use tokio_modbus::client::{Client, Context};
+use tokio_modbus::{Request, Response};
 
 use self::map::{RegisterMap, Span, Table};
 use self::transport::{RxTap, Transport, diagnose_rtu};
@@ -23,11 +26,18 @@ use super::{
     Backoff, ControllerLink, DriverError, FrameTolerance, JointSnapshot, Sequencer, UserFrame,
 };
 
-/// One Modbus request.
+/// One Modbus request of the link.
 #[derive(Debug, Clone)]
-enum Op {
+pub enum Op {
+    /// Read a block of registers.
     Read(Span),
-    Write { start: u16, words: Vec<u16> },
+    /// Write holding registers from `start` (one word: function 6, more: function 16).
+    Write {
+        /// The first register.
+        start: u16,
+        /// The words written.
+        words: Vec<u16>,
+    },
 }
 
 impl Op {
@@ -38,7 +48,8 @@ impl Op {
         }
     }
 
-    fn describe(&self) -> String {
+    /// The request in words, for messages.
+    pub fn describe(&self) -> String {
         match self {
             Self::Read(span) => format!(
                 "read {} {} registers from {}",
@@ -56,21 +67,53 @@ impl Op {
         }
     }
 
-    async fn run(&self, ctx: &mut Context) -> tokio_modbus::Result<Vec<u16>> {
-        match self {
+    /// Sends the request on `ctx` and returns the words read (none for a write).
+    ///
+    /// The outer `Err` is a reply that does not answer this request (another number of
+    /// registers, another address), with what is wrong: tokio-modbus checks that only in
+    /// builds with debug assertions, where it panics, and passes such a reply on otherwise.
+    pub async fn run(&self, ctx: &mut Context) -> Result<tokio_modbus::Result<Vec<u16>>, String> {
+        let request = match self {
             Self::Read(span) if span.table == Table::Input => {
-                ctx.read_input_registers(span.start, span.count).await
+                Request::ReadInputRegisters(span.start, span.count)
             }
-            Self::Read(span) => ctx.read_holding_registers(span.start, span.count).await,
-            Self::Write { start, words } if words.len() == 1 => ctx
-                .write_single_register(*start, words[0])
-                .await
-                .map(|r| r.map(|()| Vec::new())),
-            Self::Write { start, words } => ctx
-                .write_multiple_registers(*start, words)
-                .await
-                .map(|r| r.map(|()| Vec::new())),
-        }
+            Self::Read(span) => Request::ReadHoldingRegisters(span.start, span.count),
+            Self::Write { start, words } if words.len() == 1 => {
+                Request::WriteSingleRegister(*start, words[0])
+            }
+            Self::Write { start, words } => {
+                Request::WriteMultipleRegisters(*start, Cow::Borrowed(words))
+            }
+        };
+        let response = match ctx.call(request).await {
+            Ok(Ok(response)) => response,
+            Ok(Err(exception)) => return Ok(Ok(Err(exception))),
+            Err(error) => return Ok(Err(error)),
+        };
+        let answered = match (self, &response) {
+            (
+                Self::Read(span),
+                Response::ReadInputRegisters(words) | Response::ReadHoldingRegisters(words),
+            ) if words.len() == usize::from(span.count) => return Ok(Ok(Ok(words.clone()))),
+            (Self::Read(span), Response::ReadInputRegisters(words))
+            | (Self::Read(span), Response::ReadHoldingRegisters(words)) => format!(
+                "the reply carries {} registers, not the {} asked for",
+                words.len(),
+                span.count
+            ),
+            (Self::Write { start, words }, Response::WriteSingleRegister(at, word))
+                if words.len() == 1 && (*at, *word) == (*start, words[0]) =>
+            {
+                return Ok(Ok(Ok(Vec::new())));
+            }
+            (Self::Write { start, words }, Response::WriteMultipleRegisters(at, count))
+                if (*at, usize::from(*count)) == (*start, words.len()) =>
+            {
+                return Ok(Ok(Ok(Vec::new())));
+            }
+            _ => format!("the reply {response:?} does not answer it"),
+        };
+        Err(answered)
     }
 }
 
@@ -178,7 +221,7 @@ impl ModbusLink {
 
 /// Turns the outcome of one request into words or a typed error.
 fn classify(
-    outcome: Result<tokio_modbus::Result<Vec<u16>>, tokio::time::error::Elapsed>,
+    outcome: Result<Result<tokio_modbus::Result<Vec<u16>>, String>, tokio::time::error::Elapsed>,
     op: &Op,
     timeout: Duration,
     tap: Option<&RxTap>,
@@ -189,18 +232,22 @@ fn classify(
             Some(tap) => diagnose_rtu(&tap.bytes(), &op.describe(), timeout),
             None => DriverError::timeout(op.describe(), timeout),
         }),
-        Ok(Err(tokio_modbus::Error::Transport(e))) => {
+        Ok(Err(unanswered)) => Err(DriverError::protocol(format!(
+            "{}: {unanswered}",
+            op.describe()
+        ))),
+        Ok(Ok(Err(tokio_modbus::Error::Transport(e)))) => {
             Err(DriverError::disconnected(transport.to_string(), e))
         }
-        Ok(Err(tokio_modbus::Error::Protocol(e))) => {
+        Ok(Ok(Err(tokio_modbus::Error::Protocol(e)))) => {
             Err(DriverError::protocol(format!("{}: {e}", op.describe())))
         }
-        Ok(Ok(Err(exception))) => Err(DriverError::Exception {
+        Ok(Ok(Ok(Err(exception)))) => Err(DriverError::Exception {
             code: u8::from(exception),
             name: format!("{exception:?}"),
             register: op.first_register(),
         }),
-        Ok(Ok(Ok(words))) => Ok(words),
+        Ok(Ok(Ok(Ok(words)))) => Ok(words),
     }
 }
 

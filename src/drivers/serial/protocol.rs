@@ -4,6 +4,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::drivers::{DriverError, FrameFormat, JointUnit, UserFrame, check_finite};
 
+/// The most decimals a serial protocol may print or write numbers with.
+pub const MAX_DECIMALS: u32 = 15;
+
 fn space() -> String {
     " ".into()
 }
@@ -70,6 +73,19 @@ impl SerialProtocol {
         if self.joints == 0 {
             return Err(DriverError::config("serial joints must be at least 1"));
         }
+        let decimals = [("joint_decimals", self.joint_decimals)].into_iter().chain(
+            self.upload
+                .as_ref()
+                .map(|u| ("upload.decimals", u.decimals)),
+        );
+        for (what, value) in decimals {
+            if value > MAX_DECIMALS {
+                return Err(DriverError::config(format!(
+                    "serial {what} = {value}: at most {MAX_DECIMALS} (a double holds about 16 \
+                     significant digits)"
+                )));
+            }
+        }
         Ok(())
     }
 
@@ -89,7 +105,10 @@ impl SerialProtocol {
             )));
         }
         check_finite(&values, |i| format!("joint {} in {reply:?}", i + 1))?;
-        Ok(values.iter().map(|v| self.unit.to_internal(*v)).collect())
+        let joints: Vec<f64> = values.iter().map(|v| self.unit.to_internal(*v)).collect();
+        // A huge value in m or deg may overflow on its way to internal units.
+        check_finite(&joints, |i| format!("joint {} in {reply:?}", i + 1))?;
+        Ok(joints)
     }
 
     /// The reply line a controller sends for `joints` (internal units), with `decimals`.
