@@ -18,7 +18,6 @@ seeds() {
         recording) echo ../mocks ;;
         result_file) echo ../tests/data/results ;;
         apply_*) echo ../tests/data/programs ;;
-        journal) echo ../tests/data/journals ;;
     esac
     [ -d "seeds/$1" ] && echo "seeds/$1"
     [ -d "regressions/$1" ] && echo "regressions/$1"

@@ -24,12 +24,13 @@ use teach_station::drivers::replay::ReplayLink;
 use teach_station::drivers::serial::{SerialProtocol, SerialUpload};
 use teach_station::drivers::{ControllerLink, FrameFormat, JointUnit, line::printable};
 use teach_station::pose;
+use teach_station::session::{journal as session_journal, replay, report};
 
 /// A check: the bytes of one input.
 pub type Check = fn(&[u8]);
 
 /// Every target, by the name of its fuzz target and its folder of seeds and regressions.
-pub const TARGETS: [(&str, Check); 14] = [
+pub const TARGETS: [(&str, Check); 15] = [
     ("points_file", points_file),
     ("cell_file", cell_file),
     ("recording", recording),
@@ -44,6 +45,7 @@ pub const TARGETS: [(&str, Check); 14] = [
     ("apply_rapid", apply_rapid),
     ("apply_fanuc_ls", apply_fanuc_ls),
     ("apply_urscript", apply_urscript),
+    ("journal", journal),
 ];
 
 /// The repository root (this file is built from `fuzz/` and from the root's tests).
@@ -555,4 +557,23 @@ pub fn apply_fanuc_ls(data: &[u8]) {
 /// URScript.
 pub fn apply_urscript(data: &[u8]) {
     apply_program(Format::UrScript, data);
+}
+
+/// A session journal: read as `--resume` and `replay` read it, every journaled result
+/// recomputed, and the report written.
+pub fn journal(data: &[u8]) {
+    let contents = match session_journal::parse(data, Path::new("fuzz.jsonl")) {
+        Ok(contents) => contents,
+        Err(e) => {
+            assert!(!e.to_string().is_empty());
+            return;
+        }
+    };
+    assert!(contents.complete_len as usize + contents.torn_tail == data.len());
+    match replay::replay_contents(contents) {
+        Ok(replayed) => {
+            let _ = report::report(&replayed.state, replayed.result.as_ref());
+        }
+        Err(e) => assert!(!e.to_string().is_empty()),
+    }
 }

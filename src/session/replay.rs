@@ -26,7 +26,11 @@ pub struct Replayed {
 
 /// Replays the journal at `path`.
 pub fn replay(path: &Path) -> Result<Replayed, SessionError> {
-    let contents = journal::read(path)?;
+    replay_contents(journal::read(path)?)
+}
+
+/// Replays a journal already read ([`journal::parse`]); the fuzz target feeds it bytes.
+pub fn replay_contents(contents: journal::Contents) -> Result<Replayed, SessionError> {
     let events = &contents.events;
     let mut state = SessionState::from_events(&events[..1])?;
     let mut results_checked = 0;
