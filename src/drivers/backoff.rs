@@ -39,7 +39,15 @@ impl Backoff {
     }
 
     /// Records a failed attempt: the next one waits longer.
+    ///
+    /// While a wait is running this does nothing: the failure is then the refusal of
+    /// [`Self::attempt`] itself (or the same drop reported twice), and counting it would push
+    /// the reconnect further out on every call, so that a link polled faster than the longest
+    /// wait never reconnected.
     pub fn failed(&mut self) {
+        if self.ready().is_err() {
+            return;
+        }
         self.not_before = Some(Instant::now() + self.wait);
         self.wait = (self.wait * 2).min(self.max);
     }
@@ -91,11 +99,29 @@ mod tests {
         b.failed();
         assert!(b.ready().is_err());
         assert_eq!(b.wait, Duration::from_millis(20));
-        b.failed();
-        b.failed();
+        for _ in 0..2 {
+            b.not_before = Some(Instant::now());
+            b.failed();
+        }
         assert_eq!(b.wait, Duration::from_millis(35));
         b.succeeded();
         assert!(b.ready().is_ok());
         assert_eq!(b.wait, Duration::from_millis(10));
+    }
+
+    /// Found by the fault soak: every refused call counted as a failure, so a link polled
+    /// faster than the longest wait never reconnected.
+    #[test]
+    fn failures_during_the_wait_do_not_extend_it() {
+        let mut b = Backoff::new(Duration::from_millis(30), Duration::from_secs(5));
+        b.failed();
+        let until = b.not_before;
+        for _ in 0..100 {
+            assert!(b.attempt("link", || Ok::<(), DriverError>(())).is_err());
+            b.failed();
+        }
+        assert_eq!(b.not_before, until);
+        std::thread::sleep(Duration::from_millis(35));
+        assert!(b.attempt("link", || Ok::<(), DriverError>(())).is_ok());
     }
 }
