@@ -25,7 +25,11 @@ pub enum Event {
     Verify(Verify),
     /// The result computed from the touches so far (design.md's result JSON).
     Result(SolveResult),
-    /// A user frame written to the controller.
+    /// A user frame about to be written: journaled (and synced) before anything goes to the
+    /// controller, so that a station killed during the write leaves a journal that says the
+    /// frame may have changed; the next run reads the frame back and journals which it is.
+    UploadStarted(UploadWritten),
+    /// A user frame written to the controller (the controller confirmed the write).
     UploadWritten(UploadWritten),
     /// The user frame read back from the controller and compared with what was written.
     UploadVerified(UploadVerified),
@@ -40,6 +44,7 @@ impl Event {
             Event::Redo(_) => "redo",
             Event::Verify(_) => "verify",
             Event::Result(_) => "result",
+            Event::UploadStarted(_) => "upload_started",
             Event::UploadWritten(_) => "upload_written",
             Event::UploadVerified(_) => "upload_verified",
         }
@@ -177,7 +182,7 @@ pub struct SolveResult {
     pub solution: serde_json::Value,
 }
 
-/// A frame written to the controller.
+/// A frame written (or, in `upload_started`, about to be written) to the controller.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct UploadWritten {
     /// The user frame number.

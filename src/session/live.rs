@@ -219,6 +219,17 @@ impl Session {
         Ok((self.state.start().frame_number, view.measured_frame()?))
     }
 
+    /// Journals a frame about to be written (call before anything is sent: once this returns,
+    /// a stop at any moment of the write leaves a journal that knows of it).
+    pub fn record_started(
+        &mut self,
+        frame_number: u32,
+        old: Option<&Isometry3<f64>>,
+        new: &Isometry3<f64>,
+    ) -> Result<(), SessionError> {
+        self.commit(Event::UploadStarted(upload_event(frame_number, old, new)))
+    }
+
     /// Journals a frame written to the controller (call right after the write succeeded).
     pub fn record_written(
         &mut self,
@@ -226,11 +237,7 @@ impl Session {
         old: Option<&Isometry3<f64>>,
         new: &Isometry3<f64>,
     ) -> Result<(), SessionError> {
-        self.commit(Event::UploadWritten(UploadWritten {
-            frame_number,
-            old: old.map(matrix_rows),
-            new: matrix_rows(new),
-        }))
+        self.commit(Event::UploadWritten(upload_event(frame_number, old, new)))
     }
 
     /// Journals the read-back of the last write, and whether it matches what was written.
@@ -266,5 +273,18 @@ impl Session {
     /// The journal's path.
     pub fn journal_path(&self) -> &Path {
         self.journal.path()
+    }
+}
+
+/// What an upload writes over what, as the journal keeps it.
+fn upload_event(
+    frame_number: u32,
+    old: Option<&Isometry3<f64>>,
+    new: &Isometry3<f64>,
+) -> UploadWritten {
+    UploadWritten {
+        frame_number,
+        old: old.map(matrix_rows),
+        new: matrix_rows(new),
     }
 }

@@ -110,12 +110,22 @@ fn write_upload(out: &mut String, upload: &super::state::Upload) {
         w.old.as_ref().map_or("(not read)".to_string(), fanuc)
     );
     let _ = writeln!(out, "  now     {}", fanuc(&w.new));
+    if !upload.confirmed {
+        let _ = writeln!(
+            out,
+            "  write not confirmed: the station stopped during it (the next run reads it back)"
+        );
+    }
     match &upload.verified {
         Some(v) => {
             let _ = writeln!(
                 out,
                 "  read back {}: {:.6} mm, {:.6} deg (the link allows {:.6} mm, {:.6} deg)",
-                if v.ok { "OK" } else { "DIFFERENT" },
+                match upload.holds() {
+                    Some(super::state::Holds::New) => "OK",
+                    Some(super::state::Holds::Old) => "the OLD frame (the write never arrived)",
+                    _ => "DIFFERENT",
+                },
                 v.position_error,
                 v.angle_error_deg,
                 v.position_tolerance,

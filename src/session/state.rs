@@ -12,6 +12,7 @@ use super::event::{
 };
 use super::plan::{Aim, Plan, Target};
 use super::result_view::ResultView;
+use crate::drivers::{FrameDifference, FrameTolerance, UserFrame};
 use crate::pose::isometry_from_rows;
 
 /// The method whose touches pair with nominal points by index.
@@ -29,8 +30,46 @@ fn mean_direction<'a>(touches: impl Iterator<Item = &'a Touch>) -> Option<[f64; 
 pub struct Upload {
     /// The write.
     pub written: UploadWritten,
+    /// Whether the controller confirmed the write (`upload_written`). An upload only started
+    /// (`upload_started`) was cut short: the controller holds the old frame or the new one,
+    /// and its read-back ([`Session::settle_upload`]) tells which.
+    ///
+    /// [`Session::settle_upload`]: super::Session::settle_upload
+    pub confirmed: bool,
     /// The read-back and its verdict.
     pub verified: Option<UploadVerified>,
+}
+
+/// Which frame the controller held when an upload was read back.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Holds {
+    /// The frame written.
+    New,
+    /// The frame it held before: the write never reached it.
+    Old,
+    /// Neither: someone else changed it, or the write was refused half-way.
+    Other,
+}
+
+impl Upload {
+    /// What the read-back found, within the link's tolerance (None before the read-back).
+    pub fn holds(&self) -> Option<Holds> {
+        let verified = self.verified.as_ref()?;
+        if verified.ok {
+            return Some(Holds::New);
+        }
+        let frame =
+            |rows: &[[f64; 4]; 4]| isometry_from_rows(rows, "frame").ok().map(UserFrame::new);
+        let tolerance = FrameTolerance {
+            position_mm: verified.position_tolerance,
+            rotation_rad: verified.angle_tolerance_deg.to_radians(),
+        };
+        let old = self.written.old.as_ref().and_then(frame);
+        let is_old = old
+            .zip(frame(&verified.read_back))
+            .is_some_and(|(old, back)| FrameDifference::between(&old, &back).within(&tolerance));
+        Some(if is_old { Holds::Old } else { Holds::Other })
+    }
 }
 
 /// Everything a session holds.
@@ -161,10 +200,26 @@ impl SessionState {
                 self.view = Some(view);
                 self.result = Some(result.clone());
             }
-            Event::UploadWritten(written) => self.uploads.push(Upload {
-                written: written.clone(),
+            Event::UploadStarted(started) => self.uploads.push(Upload {
+                written: started.clone(),
+                confirmed: false,
                 verified: None,
             }),
+            Event::UploadWritten(written) => match self.uploads.last_mut() {
+                Some(upload)
+                    if !upload.confirmed
+                        && upload.verified.is_none()
+                        && upload.written == *written =>
+                {
+                    upload.confirmed = true;
+                }
+                // A journal from before `upload_started`.
+                _ => self.uploads.push(Upload {
+                    written: written.clone(),
+                    confirmed: true,
+                    verified: None,
+                }),
+            },
             Event::UploadVerified(verified) => match self.uploads.last_mut() {
                 Some(upload)
                     if upload.verified.is_none()
@@ -225,6 +280,11 @@ impl SessionState {
     /// The uploads, in order.
     pub fn uploads(&self) -> &[Upload] {
         &self.uploads
+    }
+
+    /// The last upload if it waits for its read-back (a run stopped during it).
+    pub fn pending_upload(&self) -> Option<&Upload> {
+        self.uploads.last().filter(|u| u.verified.is_none())
     }
 
     /// How many events the state was built from.

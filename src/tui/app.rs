@@ -6,7 +6,7 @@ use std::sync::mpsc::{self, Receiver, Sender};
 use std::time::{Duration, SystemTime, UNIX_EPOCH};
 
 use super::feed::Feed;
-use super::model::{CellInfo, Model};
+use super::model::{CellInfo, Level, Model};
 use super::update::Msg;
 use crate::cell::Cell;
 use crate::drivers::{Overrides, connect};
@@ -15,6 +15,8 @@ use crate::session::demo::{Demo, demo_cell, is_demo, part_features};
 use crate::session::event::Stillness;
 use crate::session::journal::{self, default_path};
 use crate::session::pendant::{Pendant, SimPendant};
+use crate::session::state::Holds;
+use crate::session::upload::settled_text;
 use crate::session::{Arm, Event, Session, SessionError};
 
 /// How often the feed reads a joint snapshot.
@@ -94,7 +96,7 @@ fn load_cell(launch: &Launch) -> Result<Cell, SessionError> {
 pub fn launch(launch: &Launch, now: SystemTime) -> Result<App, SessionError> {
     let cell = load_cell(launch)?;
     let demo = is_demo(&cell.path.to_string_lossy());
-    let (link, pendant, hidden): (_, Option<Box<dyn Pendant>>, _) = if demo {
+    let (mut link, pendant, hidden): (_, Option<Box<dyn Pendant>>, _) = if demo {
         let Demo { cell: _, sim, link } = Demo::start(cell.clone())?;
         let hidden = (sim.delta(), part_features(&cell));
         let pendant = SimPendant::new(sim, cell.robot.clone(), cell.flange_T_tcp);
@@ -124,7 +126,34 @@ pub fn launch(launch: &Launch, now: SystemTime) -> Result<App, SessionError> {
     let started = now.duration_since(UNIX_EPOCH).map_or(0, |d| d.as_secs());
     let mut model = Model::new(info, setup, launch.journal.clone(), started);
     if let Some(journal) = &launch.resume {
-        model = model.with_session(Session::resume(journal)?);
+        let mut session = Session::resume(journal)?;
+        // A run stopped during an upload: read back what the controller holds and say it.
+        // (The demo's simulated controller starts anew: there is nothing to read back.)
+        let settled = if demo {
+            Ok(None)
+        } else {
+            session.settle_upload(link.as_mut())
+        };
+        model = model.with_session(session);
+        match settled {
+            Ok(Some((verified, holds))) => {
+                let level = if holds == Holds::New {
+                    Level::Done
+                } else {
+                    Level::Error
+                };
+                model.message = Some((level, settled_text(&verified, holds)));
+            }
+            Ok(None) => {}
+            Err(err) => {
+                model.message = Some((
+                    Level::Error,
+                    format!(
+                        "the last run stopped during an upload, and reading it back failed: {err}"
+                    ),
+                ));
+            }
+        }
     } else if let Some(method) = &launch.method {
         let path = launch
             .journal

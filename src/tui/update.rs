@@ -475,6 +475,16 @@ fn on_confirm_key(model: &mut Model, code: KeyCode) -> Vec<Effect> {
     };
     match code {
         KeyCode::Char('y') | KeyCode::Char('Y') => {
+            // Journaled before anything is sent, so that a stop during the write is known.
+            let started = model
+                .session
+                .as_mut()
+                .map(|session| session.record_started(frame_number, old.as_ref(), &new));
+            if let Some(Err(err)) = started {
+                model.upload = UploadStage::Failed(err.to_string());
+                refuse(model, &err);
+                return Vec::new();
+            }
             model.upload = UploadStage::Writing {
                 frame_number,
                 old,

@@ -97,6 +97,10 @@ pub fn render(model: &Model, frame: &mut Frame, area: Rect) {
                 "uploaded user frame {}: read back DIFFERS ({:.4} mm, {:.5} deg)",
                 v.frame_number, v.position_error, v.angle_error_deg
             ),
+            None if !upload.confirmed => format!(
+                "user frame {}: upload cut short, not known whether written",
+                upload.written.frame_number
+            ),
             None => format!(
                 "user frame {} written, not read back yet",
                 upload.written.frame_number

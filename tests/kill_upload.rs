@@ -1,0 +1,273 @@
+//! Kill -9 during an upload: the frame on the controller is the old one or the new one (never
+//! a mix of their registers), the journal says which it can be, and the next run (resume and
+//! read back, as `teach-station tui --resume` does) finds and journals which it is.
+//!
+//! The upload runs in a child process (this test binary again, running `child_upload`) against
+//! a Modbus TCP peer in this process; the peer holds back its answer to one chosen request, and
+//! the child is killed with SIGKILL while it waits: before anything is written, with the frame
+//! registers written, with the commit register written, and before the read-back; then at
+//! random moments. Bounded: each child lives for a few milliseconds.
+
+mod hardening_support;
+
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant, SystemTime};
+
+use hardening_support::{cell, loopback, run, text};
+use nalgebra::Isometry3;
+use rand::rngs::StdRng;
+use rand::{Rng, SeedableRng};
+use teach_station::cell::{Cell, DriverConfig};
+use teach_station::drivers::modbus::bank::{Fault, RegisterBank};
+use teach_station::drivers::modbus::map::FrameMap;
+use teach_station::drivers::modbus::serve::{PeerHandle, serve_tcp};
+use teach_station::drivers::{Overrides, Sequencer, UserFrame, connect};
+use teach_station::pose;
+use teach_station::session::cell_setup::setup_of;
+use teach_station::session::event::{Event, Stillness};
+use teach_station::session::journal;
+use teach_station::session::state::Holds;
+use teach_station::session::{Arm, Session};
+
+const CELL: &str = "plc-modbus-f32";
+const JOURNAL_ENV: &str = "KILL_UPLOAD_JOURNAL";
+const ADDRESS_ENV: &str = "KILL_UPLOAD_ADDRESS";
+
+/// The child: resumes the journal and uploads its result. A no-op in a normal test run.
+#[test]
+fn child_upload() {
+    let (Ok(journal), Ok(address)) = (std::env::var(JOURNAL_ENV), std::env::var(ADDRESS_ENV))
+    else {
+        return;
+    };
+    let overrides = Overrides {
+        address: Some(address),
+        port: None,
+    };
+    let mut link = connect(&cell(CELL), &overrides).unwrap();
+    let mut session = Session::resume(Path::new(&journal)).unwrap();
+    let _ = session.upload(link.as_mut());
+}
+
+/// A three-point session with its result, ready to upload, journaled at `path`.
+fn session_ready_to_upload(cell: &Cell, path: &Path, rng: &mut StdRng) {
+    let recorded = Stillness {
+        tolerance_deg: 0.01,
+        hold_s: 0.0,
+    };
+    let start = setup_of(cell, 1, recorded)
+        .start("three-point", "kill test")
+        .unwrap();
+    let mut session = Session::create(path, start).unwrap();
+    let arm = Arm::new(cell.robot.clone(), cell.flange_T_tcp);
+    let mut sequencer = Sequencer::default();
+    for _ in 0..3 {
+        let q: Vec<f64> = cell
+            .robot
+            .limits()
+            .iter()
+            .map(|l| rng.random_range(0.5 * l.lower.max(-3.0)..0.5 * l.upper.min(3.0)))
+            .collect();
+        let snapshot = sequencer.stamp(SystemTime::now(), q);
+        session.observe(arm.sample(&snapshot).unwrap());
+        session.capture().unwrap();
+    }
+    assert!(session.upload_frame().is_ok(), "no result to upload");
+}
+
+/// The controller: a Modbus TCP peer whose frame registers hold `old`.
+struct Controller {
+    bank: RegisterBank,
+    map: FrameMap,
+    _peer: PeerHandle,
+    address: String,
+}
+
+impl Controller {
+    fn start(cell: &Cell, old: &Isometry3<f64>) -> Self {
+        let DriverConfig::ModbusTcp { unit, .. } = &cell.file.driver else {
+            unreachable!("a Modbus TCP cell");
+        };
+        let map = cell.file.driver.register_map().unwrap();
+        let bank = RegisterBank::default();
+        bank.set_joints(&map.joints, &vec![0.0; map.joints.count])
+            .unwrap();
+        let frame = map.frame.unwrap();
+        let words = Self::words(&frame, old);
+        bank.set(
+            teach_station::drivers::modbus::map::Table::Holding,
+            frame.start,
+            &words,
+        );
+        let peer = serve_tcp(bank.clone(), *unit, loopback()).unwrap();
+        let address = peer.address.unwrap().to_string();
+        Self {
+            bank,
+            map: frame,
+            _peer: peer,
+            address,
+        }
+    }
+
+    fn words(map: &FrameMap, frame: &Isometry3<f64>) -> Vec<u16> {
+        map.encode(&map.format.to_wire(&UserFrame::new(*frame)))
+            .unwrap()
+    }
+
+    /// Which frame the registers hold: the old one or the new one, whole.
+    fn holds(&self, old: &Isometry3<f64>, new: &Isometry3<f64>) -> Holds {
+        let words = self.bank.holding(self.map.start, self.map.registers());
+        if words == Self::words(&self.map, new) {
+            Holds::New
+        } else if words == Self::words(&self.map, old) {
+            Holds::Old
+        } else {
+            panic!("the frame registers hold a mix of the old and the new frame: {words:?}");
+        }
+    }
+}
+
+/// How the journal a killed run left ends: its last upload event.
+fn last_upload_event(path: &Path) -> Option<&'static str> {
+    journal::read(path)
+        .unwrap()
+        .events
+        .iter()
+        .rev()
+        .find_map(|e| match e {
+            Event::UploadStarted(_) | Event::UploadWritten(_) | Event::UploadVerified(_) => {
+                Some(e.name())
+            }
+            _ => None,
+        })
+}
+
+fn spawn_child(journal: &Path, address: &str) -> Child {
+    Command::new(std::env::current_exe().unwrap())
+        .args(["child_upload", "--exact", "--test-threads=1", "--quiet"])
+        .env(JOURNAL_ENV, journal)
+        .env(ADDRESS_ENV, address)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap()
+}
+
+/// When the child is killed.
+#[derive(Debug, Clone, Copy)]
+enum Moment {
+    /// While the peer holds back its answer to request `k` (1: the read of the old frame,
+    /// 2: the frame write, 3: the commit write, 4: the read-back).
+    Holding(u64),
+    /// This long after the first request arrived.
+    After(Duration),
+}
+
+/// One upload killed at `moment`; checks the controller, the journal and the next run.
+fn kill_at(moment: Moment, seed: u64, dir: &Path) -> (Option<&'static str>, Holds) {
+    let cell = cell(CELL);
+    let mut rng = StdRng::seed_from_u64(seed);
+    let path: PathBuf = dir.join(format!("kill-{seed}.jsonl"));
+    session_ready_to_upload(&cell, &path, &mut rng);
+    let new = Session::resume(&path).unwrap().upload_frame().unwrap().1;
+    let old = pose::from_fanuc([400.0, -50.0, 300.0, 1.0, 2.0, 3.0]);
+    let controller = Controller::start(&cell, &old);
+    let held_back = match moment {
+        Moment::Holding(k) => {
+            for _ in 1..k {
+                controller.bank.inject(Fault::Late(Duration::ZERO));
+            }
+            controller.bank.inject(Fault::Late(Duration::from_secs(5)));
+            k
+        }
+        Moment::After(_) => 1,
+    };
+
+    let mut child = spawn_child(&path, &controller.address);
+    let began = Instant::now();
+    while controller.bank.lock().requests < held_back {
+        assert!(
+            began.elapsed() < Duration::from_secs(20),
+            "the child never asked"
+        );
+        if let Ok(Some(status)) = child.try_wait() {
+            panic!("the child ended ({status}) before request {held_back}");
+        }
+        std::thread::sleep(Duration::from_micros(200));
+    }
+    if let Moment::After(delay) = moment {
+        std::thread::sleep(delay);
+    }
+    child.kill().unwrap();
+    let _ = child.wait();
+
+    // The controller holds one frame, whole; the journal allows exactly that.
+    let holds = controller.holds(&old, &new);
+    let last = last_upload_event(&path);
+    match last {
+        None => assert_eq!(holds, Holds::Old, "{moment:?}: nothing journaled"),
+        Some("upload_started") => {}
+        Some("upload_written") | Some("upload_verified") => {
+            assert_eq!(holds, Holds::New, "{moment:?}: {last:?}")
+        }
+        other => panic!("{other:?}"),
+    }
+
+    // The next run: resume, read back, journal and say which frame it is.
+    controller.bank.lock().faults.clear();
+    let overrides = Overrides {
+        address: Some(controller.address.clone()),
+        port: None,
+    };
+    let mut link = connect(&cell, &overrides).unwrap();
+    let mut session = Session::resume(&path).unwrap();
+    let settled = session.settle_upload(link.as_mut()).unwrap();
+    match (last, settled) {
+        (None | Some("upload_verified"), None) => {}
+        (Some(_), Some((verified, found))) => {
+            assert_eq!(found, holds, "{moment:?}: {verified:?}");
+            assert_eq!(last_upload_event(&path), Some("upload_verified"));
+            let upload = session.state().uploads().last().unwrap();
+            assert_eq!(upload.holds(), Some(holds));
+            let report = run(&["replay", &path.display().to_string()], "");
+            let printed = String::from_utf8_lossy(&report.stdout);
+            let expected = match holds {
+                Holds::New => "read back OK",
+                Holds::Old => "read back the OLD frame",
+                Holds::Other => unreachable!(),
+            };
+            assert!(printed.contains(expected), "{moment:?}: {}", text(&report));
+        }
+        (last, settled) => panic!("{moment:?}: journal ends in {last:?}, settled {settled:?}"),
+    }
+    (last, holds)
+}
+
+#[test]
+fn killed_while_each_request_of_the_upload_waits() {
+    let dir = tempfile::tempdir().unwrap();
+    let expect = [
+        (1, None, Holds::Old),
+        (2, Some("upload_started"), Holds::New),
+        (3, Some("upload_started"), Holds::New),
+        (4, Some("upload_written"), Holds::New),
+    ];
+    for (k, journaled, holds) in expect {
+        let got = kill_at(Moment::Holding(k), k, dir.path());
+        assert_eq!(got, (journaled, holds), "killed while request {k} waited");
+    }
+}
+
+#[test]
+fn killed_at_random_moments() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut rng = StdRng::seed_from_u64(8);
+    let mut seen = std::collections::BTreeSet::new();
+    for i in 0..16 {
+        let delay = Duration::from_micros(rng.random_range(0..4000));
+        let (last, holds) = kill_at(Moment::After(delay), 100 + i, dir.path());
+        seen.insert(format!("{last:?} {holds:?}"));
+    }
+    eprintln!("outcomes seen: {seen:?}");
+}
