@@ -12,23 +12,18 @@ mod hardening_support;
 
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
-use std::time::{Duration, Instant, SystemTime};
+use std::time::{Duration, Instant};
 
-use hardening_support::{cell, loopback, run, text};
-use nalgebra::Isometry3;
+use hardening_support::{Controller, cell, run, session_ready_to_upload, text};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
-use teach_station::cell::{Cell, DriverConfig};
-use teach_station::drivers::modbus::bank::{Fault, RegisterBank};
-use teach_station::drivers::modbus::map::FrameMap;
-use teach_station::drivers::modbus::serve::{PeerHandle, serve_tcp};
-use teach_station::drivers::{Overrides, Sequencer, UserFrame, connect};
+use teach_station::drivers::modbus::bank::Fault;
+use teach_station::drivers::{Overrides, connect};
 use teach_station::pose;
-use teach_station::session::cell_setup::setup_of;
-use teach_station::session::event::{Event, Stillness};
+use teach_station::session::Session;
+use teach_station::session::event::Event;
 use teach_station::session::journal;
 use teach_station::session::state::Holds;
-use teach_station::session::{Arm, Session};
 
 const CELL: &str = "plc-modbus-f32";
 const JOURNAL_ENV: &str = "KILL_UPLOAD_JOURNAL";
@@ -48,84 +43,6 @@ fn child_upload() {
     let mut link = connect(&cell(CELL), &overrides).unwrap();
     let mut session = Session::resume(Path::new(&journal)).unwrap();
     let _ = session.upload(link.as_mut());
-}
-
-/// A three-point session with its result, ready to upload, journaled at `path`.
-fn session_ready_to_upload(cell: &Cell, path: &Path, rng: &mut StdRng) {
-    let recorded = Stillness {
-        tolerance_deg: 0.01,
-        hold_s: 0.0,
-    };
-    let start = setup_of(cell, 1, recorded)
-        .start("three-point", "kill test")
-        .unwrap();
-    let mut session = Session::create(path, start).unwrap();
-    let arm = Arm::new(cell.robot.clone(), cell.flange_T_tcp);
-    let mut sequencer = Sequencer::default();
-    for _ in 0..3 {
-        let q: Vec<f64> = cell
-            .robot
-            .limits()
-            .iter()
-            .map(|l| rng.random_range(0.5 * l.lower.max(-3.0)..0.5 * l.upper.min(3.0)))
-            .collect();
-        let snapshot = sequencer.stamp(SystemTime::now(), q);
-        session.observe(arm.sample(&snapshot).unwrap());
-        session.capture().unwrap();
-    }
-    assert!(session.upload_frame().is_ok(), "no result to upload");
-}
-
-/// The controller: a Modbus TCP peer whose frame registers hold `old`.
-struct Controller {
-    bank: RegisterBank,
-    map: FrameMap,
-    _peer: PeerHandle,
-    address: String,
-}
-
-impl Controller {
-    fn start(cell: &Cell, old: &Isometry3<f64>) -> Self {
-        let DriverConfig::ModbusTcp { unit, .. } = &cell.file.driver else {
-            unreachable!("a Modbus TCP cell");
-        };
-        let map = cell.file.driver.register_map().unwrap();
-        let bank = RegisterBank::default();
-        bank.set_joints(&map.joints, &vec![0.0; map.joints.count])
-            .unwrap();
-        let frame = map.frame.unwrap();
-        let words = Self::words(&frame, old);
-        bank.set(
-            teach_station::drivers::modbus::map::Table::Holding,
-            frame.start,
-            &words,
-        );
-        let peer = serve_tcp(bank.clone(), *unit, loopback()).unwrap();
-        let address = peer.address.unwrap().to_string();
-        Self {
-            bank,
-            map: frame,
-            _peer: peer,
-            address,
-        }
-    }
-
-    fn words(map: &FrameMap, frame: &Isometry3<f64>) -> Vec<u16> {
-        map.encode(&map.format.to_wire(&UserFrame::new(*frame)))
-            .unwrap()
-    }
-
-    /// Which frame the registers hold: the old one or the new one, whole.
-    fn holds(&self, old: &Isometry3<f64>, new: &Isometry3<f64>) -> Holds {
-        let words = self.bank.holding(self.map.start, self.map.registers());
-        if words == Self::words(&self.map, new) {
-            Holds::New
-        } else if words == Self::words(&self.map, old) {
-            Holds::Old
-        } else {
-            panic!("the frame registers hold a mix of the old and the new frame: {words:?}");
-        }
-    }
 }
 
 /// How the journal a killed run left ends: its last upload event.

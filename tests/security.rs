@@ -99,3 +99,112 @@ fn upload_writes_only_the_cells_frame_registers_and_only_when_confirmed() {
         assert!(changed.iter().all(|&r| named(r)), "{name}: {changed:?}");
     }
 }
+
+#[test]
+fn the_journal_records_every_write_with_its_old_and_new_frame() {
+    use teach_station::drivers::{FrameDifference, Overrides, connect};
+    use teach_station::pose::isometry_from_rows;
+    use teach_station::session::Session;
+    use teach_station::session::event::Event;
+
+    let dir = tempfile::tempdir().unwrap();
+    let cell = cell("plc-modbus-f32");
+    let path = dir.path().join("upload.jsonl");
+    let mut rng = <rand::rngs::StdRng as rand::SeedableRng>::seed_from_u64(5);
+    hardening_support::session_ready_to_upload(&cell, &path, &mut rng);
+    let old = teach_station::pose::from_fanuc([400.0, -50.0, 300.0, 1.0, 2.0, 3.0]);
+    let controller = hardening_support::Controller::start(&cell, &old);
+    let overrides = Overrides {
+        address: Some(controller.address.clone()),
+        port: None,
+    };
+    let mut link = connect(&cell, &overrides).unwrap();
+    let mut session = Session::resume(&path).unwrap();
+    let new = session.upload_frame().unwrap().1;
+    assert!(session.upload(link.as_mut()).unwrap().ok);
+
+    // What went to the controller: the new frame's registers, then the commit register.
+    let writes = controller.bank.lock().writes.clone();
+    let map = &controller.map;
+    let commit = map.commit.unwrap();
+    assert_eq!(
+        writes,
+        vec![
+            (map.start, hardening_support::Controller::words(map, &new)),
+            (commit.register, vec![commit.value]),
+        ]
+    );
+    // What the journal says: before and after the write, the frame held (as read) and the
+    // frame written; then the read-back.
+    let events = teach_station::session::journal::read(&path).unwrap().events;
+    let uploads: Vec<&Event> = events
+        .iter()
+        .filter(|e| e.name().starts_with("upload_"))
+        .collect();
+    let names: Vec<&str> = uploads.iter().map(|e| e.name()).collect();
+    assert_eq!(
+        names,
+        ["upload_started", "upload_written", "upload_verified"]
+    );
+    for event in &uploads[..2] {
+        let (Event::UploadStarted(w) | Event::UploadWritten(w)) = event else {
+            unreachable!()
+        };
+        let was = UserFrame::new(isometry_from_rows(w.old.as_ref().unwrap(), "old").unwrap());
+        let d = FrameDifference::between(&was, &UserFrame::new(old));
+        assert!(d.position_mm < 1e-3 && d.rotation_rad < 1e-6, "old: {d:?}");
+        assert_eq!(w.new, matrix_rows(&new));
+    }
+}
+
+#[test]
+fn the_station_binary_listens_on_loopback_only() {
+    use std::process::Command;
+    if Command::new("tmux").arg("-V").output().is_err() {
+        eprintln!("SKIPPED: tmux is not installed (apt-get install -y tmux)");
+        return;
+    }
+    // The TUI on the embedded demo cell: it serves its simulated controller over Modbus TCP.
+    let dir = tempfile::tempdir().unwrap();
+    let socket = format!("security-{}", std::process::id());
+    let tmux = |args: &[&str]| {
+        Command::new("tmux")
+            .args(["-L", &socket])
+            .args(args)
+            .current_dir(dir.path())
+            .output()
+            .unwrap()
+    };
+    let command = format!("exec {}", env!("CARGO_BIN_EXE_teach-station"));
+    let started = tmux(&[
+        "new-session",
+        "-d",
+        "-s",
+        "t",
+        "-x",
+        "100",
+        "-y",
+        "30",
+        &command,
+    ]);
+    assert!(started.status.success(), "{started:?}");
+    let pid: u32 =
+        String::from_utf8_lossy(&tmux(&["display", "-p", "-t", "t", "#{pane_pid}"]).stdout)
+            .trim()
+            .parse()
+            .unwrap();
+    let began = std::time::Instant::now();
+    let mut found = Vec::new();
+    while found.is_empty() && began.elapsed() < std::time::Duration::from_secs(15) {
+        std::thread::sleep(std::time::Duration::from_millis(50));
+        found = listening(pid);
+    }
+    let _ = tmux(&["kill-server"]);
+    assert!(!found.is_empty(), "the demo TUI (pid {pid}) never listened");
+    for address in &found {
+        assert!(
+            address.ip().is_loopback(),
+            "listening on {address}: {found:?}"
+        );
+    }
+}

@@ -9,9 +9,19 @@ use std::net::{Ipv4Addr, Ipv6Addr, SocketAddr};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
+use nalgebra::Isometry3;
+use rand::Rng;
+use rand::rngs::StdRng;
+use std::time::SystemTime;
 use teach_station::cell::{Cell, DriverConfig};
 use teach_station::drivers::modbus::bank::RegisterBank;
+use teach_station::drivers::modbus::map::{FrameMap, Table};
 use teach_station::drivers::modbus::serve::{PeerHandle, serve_rtu, serve_tcp};
+use teach_station::drivers::{Sequencer, UserFrame};
+use teach_station::session::cell_setup::setup_of;
+use teach_station::session::event::Stillness;
+use teach_station::session::state::Holds;
+use teach_station::session::{Arm, Session};
 
 /// An example cell file.
 pub fn cell_path(name: &str) -> PathBuf {
@@ -120,5 +130,84 @@ fn parse_proc_address(text: &str) -> SocketAddr {
             bytes[4 * w..4 * w + 4].copy_from_slice(&word.to_le_bytes());
         }
         SocketAddr::from((Ipv6Addr::from(bytes), port))
+    }
+}
+
+/// A three-point session with its result, ready to upload, journaled at `path`.
+pub fn session_ready_to_upload(cell: &Cell, path: &Path, rng: &mut StdRng) {
+    let recorded = Stillness {
+        tolerance_deg: 0.01,
+        hold_s: 0.0,
+    };
+    let start = setup_of(cell, 1, recorded)
+        .start("three-point", "kill test")
+        .unwrap();
+    let mut session = Session::create(path, start).unwrap();
+    let arm = Arm::new(cell.robot.clone(), cell.flange_T_tcp);
+    let mut sequencer = Sequencer::default();
+    for _ in 0..3 {
+        let q: Vec<f64> = cell
+            .robot
+            .limits()
+            .iter()
+            .map(|l| rng.random_range(0.5 * l.lower.max(-3.0)..0.5 * l.upper.min(3.0)))
+            .collect();
+        let snapshot = sequencer.stamp(SystemTime::now(), q);
+        session.observe(arm.sample(&snapshot).unwrap());
+        session.capture().unwrap();
+    }
+    assert!(session.upload_frame().is_ok(), "no result to upload");
+}
+
+/// The controller: a Modbus TCP peer whose frame registers hold `old`.
+pub struct Controller {
+    /// The registers (every write is in `writes`).
+    pub bank: RegisterBank,
+    /// Where the user frame is.
+    pub map: FrameMap,
+    _peer: PeerHandle,
+    /// Its address on loopback.
+    pub address: String,
+}
+
+impl Controller {
+    /// Starts it for the Modbus TCP `cell`, its user frame holding `old`.
+    pub fn start(cell: &Cell, old: &Isometry3<f64>) -> Self {
+        let DriverConfig::ModbusTcp { unit, .. } = &cell.file.driver else {
+            unreachable!("a Modbus TCP cell");
+        };
+        let map = cell.file.driver.register_map().unwrap();
+        let bank = RegisterBank::default();
+        bank.set_joints(&map.joints, &vec![0.0; map.joints.count])
+            .unwrap();
+        let frame = map.frame.unwrap();
+        let words = Self::words(&frame, old);
+        bank.set(Table::Holding, frame.start, &words);
+        let peer = serve_tcp(bank.clone(), *unit, loopback()).unwrap();
+        let address = peer.address.unwrap().to_string();
+        Self {
+            bank,
+            map: frame,
+            _peer: peer,
+            address,
+        }
+    }
+
+    /// The registers that hold `frame`.
+    pub fn words(map: &FrameMap, frame: &Isometry3<f64>) -> Vec<u16> {
+        map.encode(&map.format.to_wire(&UserFrame::new(*frame)))
+            .unwrap()
+    }
+
+    /// Which frame the registers hold: the old one or the new one, whole.
+    pub fn holds(&self, old: &Isometry3<f64>, new: &Isometry3<f64>) -> Holds {
+        let words = self.bank.holding(self.map.start, self.map.registers());
+        if words == Self::words(&self.map, new) {
+            Holds::New
+        } else if words == Self::words(&self.map, old) {
+            Holds::Old
+        } else {
+            panic!("the frame registers hold a mix of the old and the new frame: {words:?}");
+        }
     }
 }
