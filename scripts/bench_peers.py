@@ -21,7 +21,7 @@ import time
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from bestfit_numpy import best_fit, rz_ry_rx  # noqa: E402
+from bestfit_numpy import best_fit, make_pairs  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -43,15 +43,8 @@ def best_fit_job():
     import scipy
     from scipy.spatial.transform import Rotation
 
-    n = 1_000_000
-    rng = np.random.default_rng(1)
-    place_r = rz_ry_rx(1.3, -0.7, 31.0)
-    place_t = np.array([812.0, -243.0, 157.0])
-    local = rng.uniform([0, 0, -200], [800, 600, 0], size=(n, 3))
-    nominal = local @ place_r.T + place_t
-    true_r = rz_ry_rx(0.3, -0.2, 0.5)
-    true_t = np.array([1.2, -0.8, 0.3])
-    measured = nominal @ true_r.T + true_t + rng.uniform(-0.05, 0.05, size=(n, 3))
+    nominal, measured, _, true_t = make_pairs()
+    n = len(nominal)
 
     result = {}
     times = time_runs(20, lambda: result.update(numpy=best_fit(nominal, measured)))

@@ -36,15 +36,22 @@ def best_fit(nominal, measured):
     return r, mean_m - r @ mean_n
 
 
-def main():
+def make_pairs(n=N):
+    """The bench's pairs: an 800 x 600 x 200 mm box placed in the cell, moved a little,
+    touched with +-0.05 mm of noise. Returns nominal, measured, the true R and t."""
     rng = np.random.default_rng(1)
     place_r = rz_ry_rx(1.3, -0.7, 31.0)
     place_t = np.array([812.0, -243.0, 157.0])
-    local = rng.uniform([0, 0, -200], [800, 600, 0], size=(N, 3))
+    local = rng.uniform([0, 0, -200], [800, 600, 0], size=(n, 3))
     nominal = local @ place_r.T + place_t
     true_r = rz_ry_rx(0.3, -0.2, 0.5)
     true_t = np.array([1.2, -0.8, 0.3])
-    measured = nominal @ true_r.T + true_t + rng.uniform(-0.05, 0.05, size=(N, 3))
+    measured = nominal @ true_r.T + true_t + rng.uniform(-0.05, 0.05, size=(n, 3))
+    return nominal, measured, true_r, true_t
+
+
+def main():
+    nominal, measured, true_r, true_t = make_pairs()
 
     times = []
     for _ in range(RUNS):
