@@ -75,11 +75,14 @@ impl StablePort {
 }
 
 fn late(rng: &mut StdRng) -> Duration {
-    // Within the timeout, or past it but inside the link's quiet-line resync (1.5x).
+    // Within the timeout, or past it: a line link then drains until the line has been quiet
+    // for a timeout before its next request, so a reply up to 1.3 timeouts late is dropped
+    // with room to spare. (Later than that, a line protocol without sequence numbers cannot
+    // tell a late reply from the next one.)
     let ms = if rng.random_bool(0.5) {
         rng.random_range(1..TIMEOUT_MS / 2)
     } else {
-        rng.random_range(TIMEOUT_MS + 10..TIMEOUT_MS * 3 / 2)
+        rng.random_range(TIMEOUT_MS + 10..TIMEOUT_MS * 13 / 10)
     };
     Duration::from_millis(ms)
 }
