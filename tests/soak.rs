@@ -5,10 +5,11 @@
 //! exactly the joints the peer held for that request, as its wire carries them.
 //!
 //! Bounded, loopback and pseudo-terminals only, seeded, stops by itself. Short form (plain
-//! `cargo test`): two sessions of three touches per driver. Long form:
-//! `SOAK_SECONDS=600 cargo test --release --test soak -- --nocapture` runs sessions on every
-//! driver for that long (the drivers in parallel); `SOAK_SEED=N` picks another fault sequence;
-//! `SOAK_DEBUG=1` prints the first failed readings of each driver.
+//! `cargo test`, about 10 s): two sessions of three touches per driver. Long form:
+//! `SOAK_SECONDS=600 cargo test --release --test soak -- --nocapture --test-threads=4` runs
+//! sessions on every driver for that long, the four drivers at once (with fewer test threads
+//! they take turns: on two cores the default runs two at a time); `SOAK_SEED=N` picks another
+//! fault sequence; `SOAK_DEBUG=1` prints the first failed readings of each driver.
 
 mod hardening_support;
 
