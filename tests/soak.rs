@@ -1,13 +1,14 @@
 //! Fault soak: teach sessions through each driver (Modbus TCP, Modbus RTU over a pty, serial
-//! ASCII over a pty, slcan over a pty) while the peer drops the link, answers late, garbles,
-//! stalls and restarts at random. At the end every touch the session confirmed is in its
+//! ASCII over a pty, slcan over a pty with SDO and with TPDO) while the peer drops the link,
+//! answers late, garbles, stalls and restarts at random. At the end every touch the session
+//! confirmed is in its
 //! journal, as it was confirmed, and every reading the link delivered was whole and current:
 //! exactly the joints the peer held for that request, as its wire carries them.
 //!
 //! Bounded, loopback and pseudo-terminals only, seeded, stops by itself. Short form (plain
 //! `cargo test`, about 10 s): two sessions of three touches per driver. Long form:
-//! `SOAK_SECONDS=600 cargo test --release --test soak -- --nocapture --test-threads=4` runs
-//! sessions on every driver for that long, the four drivers at once (with fewer test threads
+//! `SOAK_SECONDS=600 cargo test --release --test soak -- --nocapture --test-threads=5` runs
+//! sessions on every driver for that long, the five soaks at once (with fewer test threads
 //! they take turns: on two cores the default runs two at a time); `SOAK_SEED=N` picks another
 //! fault sequence; `SOAK_DEBUG=1` prints the first failed readings of each driver.
 
@@ -269,11 +270,13 @@ struct CanPeer {
     port: StablePort,
     peer: Option<SlcanPeer>,
     joints: Vec<f64>,
+    /// The link reads TPDOs after a SYNC (else SDO uploads).
+    tpdo: bool,
 }
 
 impl CanPeer {
     fn start(cell: &Cell, dir: &Path) -> Self {
-        let DriverConfig::Canopen { drives, .. } = &cell.file.driver else {
+        let DriverConfig::Canopen { drives, source, .. } = &cell.file.driver else {
             unreachable!("a CANopen cell");
         };
         let mut peer = Self {
@@ -281,6 +284,7 @@ impl CanPeer {
             drives: drives.clone(),
             port: StablePort(dir.join("slcan")),
             peer: None,
+            tpdo: *source == teach_station::drivers::can::PositionSource::Tpdo,
         };
         peer.restart();
         peer
@@ -316,8 +320,18 @@ impl SoakPeer for CanPeer {
         if !self.peer().state().faults.is_empty() {
             return PENDING;
         }
-        let (name, fault) = match rng.random_range(0..4) {
-            0 => ("SDO abort", CanFault::SdoAbort(0x0800_0020)),
+        // The drives answer SDO faults only to SDO requests, which a TPDO link never sends.
+        let choice = if self.tpdo {
+            3 * rng.random_range(0..2)
+        } else {
+            rng.random_range(1..5)
+        };
+        let (name, fault) = match choice {
+            0 => {
+                let node = self.drives[rng.random_range(0..self.drives.len())].node;
+                ("silent node", CanFault::SilentNode(node))
+            }
+            4 => ("SDO abort", CanFault::SdoAbort(0x0800_0020)),
             1 => ("stall", CanFault::NoReply),
             2 => ("garble", CanFault::Garble),
             _ => {
@@ -332,10 +346,16 @@ impl SoakPeer for CanPeer {
 
 /// The example cell `name` with every request bounded by [`TIMEOUT_MS`].
 fn fast_cell(name: &str) -> Cell {
+    fast_cell_with(name, |line| line.to_string())
+}
+
+/// [`fast_cell`] with every line of the file passed through `edit` too.
+fn fast_cell_with(name: &str, edit: impl Fn(&str) -> String) -> Cell {
     let path = cell_path(name);
     let text: String = std::fs::read_to_string(&path)
         .unwrap()
         .lines()
+        .map(edit)
         .map(|line| {
             if line.starts_with("timeout_ms") {
                 format!("timeout_ms = {TIMEOUT_MS}\n")
@@ -472,7 +492,7 @@ fn session(
 }
 
 /// Runs the soak on the example cell `name` with `peer`, checks every journal.
-fn soak(name: &str, peer: &mut dyn SoakPeer, overrides: Overrides, dir: &Path) {
+fn soak(name: &str, cell: Cell, peer: &mut dyn SoakPeer, overrides: Overrides, dir: &Path) {
     let seed: u64 = std::env::var("SOAK_SEED")
         .ok()
         .and_then(|s| s.parse().ok())
@@ -482,7 +502,6 @@ fn soak(name: &str, peer: &mut dyn SoakPeer, overrides: Overrides, dir: &Path) {
         .and_then(|s| s.parse().ok())
         .map(Duration::from_secs);
     let mut rng = StdRng::seed_from_u64(seed ^ name.len() as u64);
-    let cell = fast_cell(name);
     let mut link = connect(&cell, &overrides).unwrap();
     let mut tally = Tally::default();
     let began = Instant::now();
@@ -520,37 +539,54 @@ fn soak(name: &str, peer: &mut dyn SoakPeer, overrides: Overrides, dir: &Path) {
 #[test]
 fn soak_modbus_tcp() {
     let dir = tempfile::tempdir().unwrap();
-    let mut peer = ModbusPeer::start(&fast_cell("plc-modbus-f32"), dir.path());
+    let cell = fast_cell("plc-modbus-f32");
+    let mut peer = ModbusPeer::start(&cell, dir.path());
     let overrides = peer.overrides();
-    soak("plc-modbus-f32", &mut peer, overrides, dir.path());
+    soak("plc-modbus-f32", cell, &mut peer, overrides, dir.path());
 }
 
 #[test]
 fn soak_modbus_rtu() {
     let dir = tempfile::tempdir().unwrap();
-    let mut peer = ModbusPeer::start(&fast_cell("plc-modbus-rtu"), dir.path());
+    let cell = fast_cell("plc-modbus-rtu");
+    let mut peer = ModbusPeer::start(&cell, dir.path());
     let overrides = peer.overrides();
-    soak("plc-modbus-rtu", &mut peer, overrides, dir.path());
+    soak("plc-modbus-rtu", cell, &mut peer, overrides, dir.path());
+}
+
+fn port_override(port: &StablePort) -> Overrides {
+    Overrides {
+        address: None,
+        port: Some(port.path()),
+    }
 }
 
 #[test]
 fn soak_serial_ascii() {
     let dir = tempfile::tempdir().unwrap();
-    let mut peer = AsciiPeer::start(&fast_cell("serial-ascii"), dir.path());
-    let overrides = Overrides {
-        address: None,
-        port: Some(peer.port.path()),
-    };
-    soak("serial-ascii", &mut peer, overrides, dir.path());
+    let cell = fast_cell("serial-ascii");
+    let mut peer = AsciiPeer::start(&cell, dir.path());
+    let overrides = port_override(&peer.port);
+    soak("serial-ascii", cell, &mut peer, overrides, dir.path());
 }
 
 #[test]
-fn soak_slcan() {
+fn soak_slcan_sdo() {
     let dir = tempfile::tempdir().unwrap();
-    let mut peer = CanPeer::start(&fast_cell("canopen-slcan"), dir.path());
-    let overrides = Overrides {
-        address: None,
-        port: Some(peer.port.path()),
-    };
-    soak("canopen-slcan", &mut peer, overrides, dir.path());
+    let cell = fast_cell("canopen-slcan");
+    let mut peer = CanPeer::start(&cell, dir.path());
+    let overrides = port_override(&peer.port);
+    soak("canopen-slcan", cell, &mut peer, overrides, dir.path());
+}
+
+#[test]
+fn soak_slcan_tpdo() {
+    let dir = tempfile::tempdir().unwrap();
+    let cell = fast_cell_with("canopen-slcan", |line| {
+        line.replace("source = \"sdo\"", "source = \"tpdo\"")
+    });
+    let mut peer = CanPeer::start(&cell, dir.path());
+    assert!(peer.tpdo);
+    let overrides = port_override(&peer.port);
+    soak("canopen-slcan-tpdo", cell, &mut peer, overrides, dir.path());
 }
