@@ -1,9 +1,9 @@
 //! Fault soak: teach sessions through each driver (Modbus TCP, Modbus RTU over a pty, serial
 //! ASCII over a pty, slcan over a pty with SDO and with TPDO) while the peer drops the link,
 //! answers late, garbles, stalls and restarts at random. At the end every touch the session
-//! confirmed is in its
-//! journal, as it was confirmed, and every reading the link delivered was whole and current:
-//! exactly the joints the peer held for that request, as its wire carries them.
+//! confirmed is in its journal, as it was confirmed, and every reading the link delivered was
+//! whole and current: exactly the joints the peer held for that request, as its wire carries
+//! them.
 //!
 //! Bounded, loopback and pseudo-terminals only, seeded, stops by itself. Short form (plain
 //! `cargo test`, about 10 s): two sessions of three touches per driver. Long form:
