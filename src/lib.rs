@@ -14,6 +14,7 @@
 //! - [`session`]: the teach workflow and its journal; joins the layers above.
 //! - [`tui`]: the terminal face over the session.
 //! - [`apply`]: corrected paths and programs, frame export for every controller.
+//! - [`trig`]: a fast `sin_cos` (pure arithmetic, `std` only) under kinematics and poses.
 
 #![warn(missing_docs)]
 
@@ -24,4 +25,5 @@ pub mod drivers;
 pub mod kinematics;
 pub mod pose;
 pub mod session;
+pub mod trig;
 pub mod tui;

@@ -18,6 +18,8 @@
 use nalgebra::{
     Isometry3, Matrix3, Matrix4, Rotation3, Translation3, Unit, UnitQuaternion, Vector3,
 };
+
+use crate::trig;
 use serde::{Deserialize, Serialize};
 
 /// Millimetres in one metre (UR poses are in metres).
@@ -132,28 +134,36 @@ fn checked_rotation(r: &Matrix3<f64>, what: &str) -> Result<UnitQuaternion<f64>,
 
 /// Decomposes `R = Rz(yaw)·Ry(pitch)·Rx(roll)` into `(roll, pitch, yaw)` in radians.
 ///
-/// Pitch is taken from `atan2(-r31, hypot(r11, r21))`, yaw from the first column, and roll
+/// Pitch is taken from `atan2(-r31, |(r11, r21)|)`, yaw from the first column, and roll
 /// from the rotation left once yaw is removed, so the three angles rebuild `R` to rounding
 /// also at gimbal lock (where yaw is set to 0 and roll carries the rotation).
 pub fn zyx_angles(rotation: &Rotation3<f64>) -> (f64, f64, f64) {
     let m = rotation.matrix();
-    let cos_pitch = m[(0, 0)].hypot(m[(1, 0)]);
+    let (r11, r21) = (m[(0, 0)], m[(1, 0)]);
+    // The entries of a rotation are at most 1: no overflow, and `hypot` would only be slower.
+    let cos_pitch = (r11 * r11 + r21 * r21).sqrt();
     let pitch = (-m[(2, 0)]).atan2(cos_pitch);
-    let yaw = if cos_pitch < 1e-12 {
-        0.0
-    } else {
-        m[(1, 0)].atan2(m[(0, 0)])
-    };
-    let (sy, cy) = yaw.sin_cos();
-    let roll = (sy * m[(0, 2)] - cy * m[(1, 2)]).atan2(cy * m[(1, 1)] - sy * m[(0, 1)]);
+    if cos_pitch < 1e-12 {
+        return ((-m[(1, 2)]).atan2(m[(1, 1)]), pitch, 0.0);
+    }
+    let yaw = r21.atan2(r11);
+    // (sin yaw, cos yaw) = (r21, r11) / cos_pitch; atan2 does not need the division.
+    let roll = (r21 * m[(0, 2)] - r11 * m[(1, 2)]).atan2(r11 * m[(1, 1)] - r21 * m[(0, 1)]);
     (roll, pitch, yaw)
 }
 
 /// The rotation `Rz(yaw)·Ry(pitch)·Rx(roll)`, angles in radians.
 pub fn from_zyx_angles(roll: f64, pitch: f64, yaw: f64) -> Rotation3<f64> {
-    Rotation3::from_axis_angle(&Vector3::z_axis(), yaw)
-        * Rotation3::from_axis_angle(&Vector3::y_axis(), pitch)
-        * Rotation3::from_axis_angle(&Vector3::x_axis(), roll)
+    let (sr, cr) = trig::sin_cos(roll);
+    let (sp, cp) = trig::sin_cos(pitch);
+    let (sy, cy) = trig::sin_cos(yaw);
+    #[rustfmt::skip]
+    let m = Matrix3::new(
+        cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
+        sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
+        -sp,     cp * sr,                cp * cr,
+    );
+    Rotation3::from_matrix_unchecked(m)
 }
 
 /// FANUC `[X, Y, Z, W, P, R]` (mm, deg), `R = Rz(R)·Ry(P)·Rx(W)`.

@@ -27,7 +27,6 @@ mod rng;
 mod robot;
 mod step;
 mod tree;
-mod trig;
 mod units;
 
 pub use error::{IkError, KinematicsError, ModelError};

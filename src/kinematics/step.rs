@@ -4,7 +4,7 @@
 use super::axis::Axis;
 use super::frame::{Fixed, Frame};
 use super::limits::JointLimit;
-use super::trig::sin_cos;
+use crate::trig::sin_cos;
 
 /// One movable joint of the chain: the fixed transform before it and its motion.
 #[derive(Debug, Clone)]

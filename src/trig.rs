@@ -1,11 +1,18 @@
-//! `sin` and `cos` of one angle together, sharing one argument reduction: the joints'
-//! trigonometry is most of the time of a forward kinematics evaluation.
+//! Fast trigonometry for the hot paths: the joints of a forward kinematics evaluation
+//! ([`crate::kinematics`]) and the Euler angles of every vendor pose ([`crate::pose`], which
+//! [`crate::apply`] runs a million times for a path). Pure arithmetic on `f64`, `std` only, so
+//! that every layer may use it.
 //!
-//! The angle is reduced to `r ∈ [−π/4, π/4]` by the nearest multiple of π/2 (Cody–Waite, π/2 in
-//! three parts whose first two products with the multiple are exact), then both functions are
-//! their Taylor series to degree 17/18 (evaluated by Estrin's scheme), whose truncation error there (< 1e-19) is below
-//! rounding. Accuracy: within 2 ulp of the correctly rounded result (tested against `std`);
-//! angles beyond ±2¹⁹ rad, NaN and infinities go to `f64::sin_cos`.
+//! Only `sin_cos` is here: it shares one argument reduction between the two functions, which
+//! `std` cannot. An `atan2` by the same means (a table of 33 arcs per octant, within 1 ulp) was
+//! measured no faster than the C library's on this machine (15 ns each), so poses keep
+//! `f64::atan2`.
+//!
+//! `sin_cos`: the angle is reduced to `r ∈ [−π/4, π/4]` by the nearest multiple of π/2
+//! (Cody–Waite, π/2 in three parts whose first two products with the multiple are exact), then
+//! both functions are their Taylor series to degree 17/18 (evaluated by Estrin's scheme), whose truncation error
+//! there (< 1e-19) is below rounding. Accuracy: within 2 ulp of the correctly rounded result
+//! (tested against `std`); angles beyond ±2¹⁹ rad, NaN and infinities go to `f64::sin_cos`.
 
 /// π/2 in three parts: the first two have 33 significant bits, so `n · part` is exact for
 /// `|n| < 2²⁰`; the third is the rest, rounded.
@@ -51,7 +58,7 @@ fn estrin(c: &[f64; 8], z: f64, z2: f64, z4: f64) -> f64 {
 
 /// `(sin x, cos x)`.
 #[inline(always)]
-pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
+pub fn sin_cos(x: f64) -> (f64, f64) {
     // Written so that NaN takes the fallback too.
     if x.abs().partial_cmp(&MAX_FAST) != Some(std::cmp::Ordering::Less) {
         return x.sin_cos();
