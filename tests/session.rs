@@ -16,6 +16,7 @@ use teach_station::cell::Cell;
 use teach_station::pose::isometry_from_rows;
 use teach_station::session::cell_setup::setup_of;
 use teach_station::session::event::Event;
+use teach_station::session::preview::preview;
 use teach_station::session::replay::replay;
 use teach_station::session::{
     Aim, Captured, Sample, Session, SessionError, SessionState, Setup, Target,
@@ -494,4 +495,49 @@ fn bad_input_on_the_command_line_is_one_clear_line() {
 
     let (ok, _, err) = run(&["tui", "--still-hold=-1"]);
     assert!(!ok && err.contains("--still-hold"), "{err}");
+}
+
+/// Before the first touch, the plan's preview promises what the session then delivers: the
+/// 95% figures of the noise-free session on the real part (the nominal layout moved by the
+/// hidden offset, a few degrees) are those of the planned layout, and tcp has no preview.
+#[test]
+fn the_plans_preview_promises_what_the_session_delivers() {
+    let cell = cell();
+    let setup = setup(&cell);
+    let dir = tempfile::tempdir().unwrap();
+    for method in [
+        "three-point",
+        "four-point",
+        "orthogonal-planes",
+        "circle-datum",
+        "best-fit",
+    ] {
+        let promised = preview(&setup, method)
+            .unwrap()
+            .unwrap_or_else(|| panic!("{method}: no preview"));
+        let (session, _, _) = touched_session(dir.path(), &cell, method, 0.0);
+        let u = session.state().view().unwrap().uncertainty.clone().unwrap();
+        let worst = |v: [f64; 3]| v.into_iter().fold(0.0, f64::max);
+        let close = |a: f64, b: f64| (a / b - 1.0).abs() < 0.15;
+        assert_eq!(
+            promised.touches,
+            session.state().total_touches(),
+            "{method}"
+        );
+        assert_eq!(promised.touch_noise, cell.file.touch.noise_mm, "{method}");
+        assert!(
+            close(promised.origin_95, worst(u.origin_95)),
+            "{method}: origin {} promised, {:?} delivered",
+            promised.origin_95,
+            u.origin_95
+        );
+        let rotation = promised.rotation_95.unwrap();
+        assert!(
+            close(rotation, worst(u.rotation_95.unwrap())),
+            "{method}: rotation {rotation} promised, {:?} delivered",
+            u.rotation_95
+        );
+        eprintln!("{method}: {promised:?}");
+    }
+    assert_eq!(preview(&setup, "tcp").unwrap(), None);
 }

@@ -436,3 +436,47 @@ fn g_and_the_arrows_ask_the_simulated_robot() {
     assert!(effects.is_empty());
     assert!(screen(&model, 160, 50).contains("jog the real one from its pendant"));
 }
+
+/// Before the first touch the method screen says what each plan promises on this cell (the
+/// 95% figures of its nominal layout and the change that helps most), the step panel repeats
+/// it until there is a result, and tcp says why it has none.
+#[test]
+fn the_plans_promise_is_shown_before_the_first_touch() {
+    let dir = tempfile::tempdir().unwrap();
+    let (mut model, mut op) = cell_model(&dir.path().join("j.jsonl"), "three-point");
+    let text = screen(&model, 120, 40);
+    assert_shows(
+        &text,
+        &[
+            "no result yet; the plan:",
+            "3 touches on the cell's nominal features give",
+            "±0.098 mm origin, ±0.032° rotation (95%, σ 0.050 mm)",
+        ],
+    );
+    // Once there is a result, the result panel speaks instead.
+    touch_plan(&mut model, &mut op);
+    assert!(!screen(&model, 120, 40).contains("the plan:"));
+
+    let (mut model, _) = cell_model(&dir.path().join("k.jsonl"), "three-point");
+    model.session = None;
+    model.screen = Screen::Method { choice: 0 };
+    let text = screen(&model, 120, 40);
+    assert_shows(
+        &text,
+        &[
+            "What the plan promises",
+            "3 touches on the cell's nominal features give",
+            "±0.098 mm origin, ±0.032° rotation (95%, σ 0.050 mm)",
+            "→ touch origin once more",
+            "journal", // the cell panel keeps all its lines
+        ],
+    );
+    let tcp = model.setup.method_names().iter().position(|m| *m == "tcp");
+    model.screen = Screen::Method {
+        choice: tcp.unwrap(),
+    };
+    assert_shows(
+        &screen(&model, 120, 40),
+        &["no preview: the layout is chosen"],
+    );
+}

@@ -17,6 +17,7 @@ pub mod journal;
 pub mod live;
 pub mod pendant;
 pub mod plan;
+pub mod preview;
 pub mod replay;
 pub mod report;
 pub mod result_view;

@@ -410,6 +410,34 @@ impl SessionState {
         if !approach.is_empty() {
             measured.insert(APPROACH_KEY.into(), serde_json::Value::Object(approach));
         }
+        self.document(measured, true)
+    }
+
+    /// The points file of the plan touched exactly: every planned touch on its nominal feature
+    /// (the cell's targets); None for `tcp` (its poses are not known before), or when a role has
+    /// no targets. Solved, it tells what the plan promises before the first touch.
+    pub fn planned_points_file(&self) -> Option<serde_json::Value> {
+        let mut measured = serde_json::Map::new();
+        for role in &self.plan.roles {
+            if role.name == FLANGE_POSES_KEY || role.targets.is_empty() {
+                return None;
+            }
+            let list = (0..role.planned).filter_map(|i| role.target(i));
+            measured.insert(
+                role.name.clone(),
+                serde_json::json!(list.collect::<Vec<_>>()),
+            );
+        }
+        Some(self.document(measured, false))
+    }
+
+    /// The points file around these measured roles: method, units, touch noise, the nominal
+    /// side (best-fit and `from_touches`: the nominal points of the slots that hold a touch).
+    fn document(
+        &self,
+        measured: serde_json::Map<String, serde_json::Value>,
+        from_touches: bool,
+    ) -> serde_json::Value {
         let mut doc = serde_json::Map::new();
         doc.insert("method".into(), self.start.method.clone().into());
         doc.insert("units".into(), "mm".into());
@@ -426,7 +454,7 @@ impl SessionState {
         {
             nominal.insert(APPROACH_KEY.into(), approach.clone());
         }
-        if self.start.method == PAIRED_METHOD {
+        if from_touches && self.start.method == PAIRED_METHOD {
             self.pair_nominal_with_touches(&mut doc);
         }
         doc.insert("measured".into(), serde_json::Value::Object(measured));

@@ -1,10 +1,12 @@
 //! The TUI's model: everything the screen shows, and nothing else.
 
+use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use nalgebra::Isometry3;
 
 use crate::session::event::UploadVerified;
+use crate::session::preview::{PlanPreview, preview};
 use crate::session::{Sample, Session, Setup};
 
 /// What the TUI knows of the cell.
@@ -124,11 +126,19 @@ pub struct Model {
     pub jog_step_mm: f64,
     /// The operator asked to quit.
     pub quit: bool,
+    /// What each method's plan promises on this cell before the first touch, by method name
+    /// (None: nothing to preview; an error: the planned layout is degenerate, and why).
+    pub previews: BTreeMap<String, Result<Option<PlanPreview>, String>>,
 }
 
 impl Model {
     /// A model on the method screen.
     pub fn new(cell: CellInfo, setup: Setup, journal: Option<PathBuf>, started_unix: u64) -> Self {
+        let previews = setup
+            .method_names()
+            .into_iter()
+            .map(|m| (m.to_string(), preview(&setup, m).map_err(|e| e.to_string())))
+            .collect();
         Self {
             cell,
             setup,
@@ -144,6 +154,7 @@ impl Model {
             link: LinkStatus::Connecting,
             jog_step_mm: 1.0,
             quit: false,
+            previews,
         }
     }
 
@@ -152,6 +163,11 @@ impl Model {
         self.session = Some(session);
         self.screen = Screen::Teach;
         self
+    }
+
+    /// The preview of `method`'s plan, when there is one.
+    pub fn preview(&self, method: &str) -> Option<&PlanPreview> {
+        self.previews.get(method)?.as_ref().ok()?.as_ref()
     }
 
     /// The rows of the touch list: (role, slot) for every touch taken or asked for.

@@ -6,7 +6,7 @@ use ratatui::style::{Color, Modifier, Style};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{List, ListItem, ListState, Paragraph, Wrap};
 
-use super::panel;
+use super::{panel, plan};
 use crate::tui::model::Model;
 
 /// What each method does, in the operator's words (design.md's table).
@@ -26,7 +26,7 @@ fn describe(method: &str) -> &'static str {
 
 /// Draws the method screen.
 pub fn render(model: &Model, choice: usize, frame: &mut Frame, area: Rect) {
-    let [list_area, cell_area] =
+    let [left_area, cell_area] =
         Layout::horizontal([Constraint::Percentage(60), Constraint::Percentage(40)]).areas(area);
     let items: Vec<ListItem> = model
         .setup
@@ -45,12 +45,20 @@ pub fn render(model: &Model, choice: usize, frame: &mut Frame, area: Rect) {
             ])
         })
         .collect();
+    // Two lines a method, and the borders.
+    let list_height = u16::try_from(2 * items.len() + 2).unwrap_or(u16::MAX);
+    let [list_area, plan_area] =
+        Layout::vertical([Constraint::Length(list_height), Constraint::Min(3)]).areas(left_area);
     let list = List::new(items)
         .block(panel("Choose the method (Enter)"))
         .highlight_symbol("▶ ")
         .highlight_style(Style::new().fg(Color::Cyan));
     let mut state = ListState::default().with_selected(Some(choice));
     frame.render_stateful_widget(list, list_area, &mut state);
+
+    if let Some(method) = model.setup.method_names().get(choice) {
+        plan::render(model, method, frame, plan_area);
+    }
 
     let setup = &model.setup;
     let journal = model.journal.as_ref().map_or_else(

@@ -10,6 +10,7 @@ mod help;
 mod live;
 mod method;
 mod now;
+mod plan;
 mod quality;
 mod residuals;
 mod result;

@@ -7,7 +7,7 @@ use ratatui::style::{Color, Modifier, Style};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Wrap};
 
-use super::{panel, xyz};
+use super::{panel, plan, xyz};
 use crate::pose::VendorPoses;
 use crate::session::ResultView;
 use crate::session::demo::hidden_check;
@@ -80,7 +80,11 @@ pub fn render(model: &Model, frame: &mut Frame, area: Rect) {
             }
             lines
         }
-        _ => vec![Line::from("no result yet")],
+        _ => {
+            let mut lines = vec![Line::from("no result yet; the plan:")];
+            lines.extend(plan::lines(model, &state.start().method));
+            lines
+        }
     };
     for v in state.verifies() {
         let bound = state
