@@ -414,28 +414,29 @@ fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_teach-station"))
 }
 
+/// Runs `command`, which must succeed; its stdout and stderr.
+fn succeeds(command: &mut Command) -> (String, String) {
+    let output = command.output().unwrap();
+    let stderr = String::from_utf8(output.stderr).unwrap();
+    assert!(output.status.success(), "{stderr}");
+    (String::from_utf8(output.stdout).unwrap(), stderr)
+}
+
 #[test]
 fn apply_writes_the_corrected_file_and_reports() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("weld_b.ls");
-    let output = bin()
-        .args(["apply", "--correction"])
-        .arg(data("results/general.json"))
-        .arg("--path")
-        .arg(data("programs/weld_a.ls"))
-        .arg("--out")
-        .arg(&out)
-        .args(["--frame", "part"])
-        .output()
-        .unwrap();
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
+    let (stdout, stderr) = succeeds(
+        bin()
+            .args(["apply", "--correction"])
+            .arg(data("results/general.json"))
+            .arg("--path")
+            .arg(data("programs/weld_a.ls"))
+            .arg("--out")
+            .arg(&out)
+            .args(["--frame", "part"]),
     );
-    let stdout = String::from_utf8(output.stdout).unwrap();
     assert!(stdout.starts_with("4 poses corrected"), "{stdout}");
-    let stderr = String::from_utf8(output.stderr).unwrap();
     assert!(
         stderr.contains("warning") && stderr.contains("P[1:\"HOME\"]"),
         "{stderr}"
@@ -520,19 +521,14 @@ fn apply_errors_name_the_file_and_place_and_write_nothing() {
 }
 
 fn export(controller: &str, extra: &[&str]) -> String {
-    let output = bin()
-        .args(["export", "--frame"])
-        .arg(data("results/general.json"))
-        .args(["--format", controller])
-        .args(extra)
-        .output()
-        .unwrap();
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    String::from_utf8(output.stdout).unwrap()
+    succeeds(
+        bin()
+            .args(["export", "--frame"])
+            .arg(data("results/general.json"))
+            .args(["--format", controller])
+            .args(extra),
+    )
+    .0
 }
 
 #[test]

@@ -1,9 +1,10 @@
 //! `read`, `upload` and `record` end to end on every example cell, the binary against real
 //! peers started in this process (Modbus TCP on loopback, RTU, serial and slcan on ptys).
 
-use std::io::Write;
+mod hardening_support;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::Output;
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 use teach_station::cell::{Cell, DriverConfig};
@@ -14,30 +15,9 @@ use teach_station::drivers::peer::slcan_drives::SlcanPeer;
 use teach_station::drivers::{FrameDifference, FrameFormat, JointSnapshot, UserFrame};
 use teach_station::pose::matrix_rows;
 
+use hardening_support::{cell_path, run};
+
 const Q: [f64; 6] = [0.2, -0.3, 0.4, 0.1, 0.6, -0.5];
-
-fn cell_path(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("config/cells")
-        .join(format!("{name}.toml"))
-}
-
-fn run(args: &[&str], stdin: &str) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_teach-station"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(stdin.as_bytes())
-        .unwrap();
-    child.wait_with_output().unwrap()
-}
 
 fn text(out: &Output) -> String {
     format!(

@@ -221,12 +221,18 @@ fn touch_plan(model: &mut Model, op: &mut session_support::Operator) {
     }
 }
 
+/// A circle-datum session on the example cell with every planned touch, and its 160x50 screen.
+fn circle_datum_result(dir: &Path) -> (Model, session_support::Operator, String) {
+    let (mut model, mut op) = cell_model(&dir.join("j.jsonl"), "circle-datum");
+    touch_plan(&mut model, &mut op);
+    let text = screen(&model, 160, 50);
+    (model, op, text)
+}
+
 #[test]
 fn result_screen_shows_vendor_formats_residual_bars_and_the_demo_check() {
     let dir = tempfile::tempdir().unwrap();
-    let (mut model, mut op) = cell_model(&dir.path().join("j.jsonl"), "circle-datum");
-    touch_plan(&mut model, &mut op);
-    let text = screen(&model, 160, 50);
+    let (mut model, mut op, text) = circle_datum_result(dir.path());
     assert_shows(
         &text,
         &[
@@ -257,9 +263,7 @@ fn result_screen_shows_vendor_formats_residual_bars_and_the_demo_check() {
 #[test]
 fn result_screen_shows_how_far_to_trust_the_result() {
     let dir = tempfile::tempdir().unwrap();
-    let (mut model, mut op) = cell_model(&dir.path().join("j.jsonl"), "circle-datum");
-    touch_plan(&mut model, &mut op);
-    let text = screen(&model, 160, 50);
+    let (mut model, mut op, text) = circle_datum_result(dir.path());
     assert_shows(
         &text,
         &[

@@ -296,11 +296,7 @@ pub fn after_lines(mut error: SyntaxError, lines: usize) -> SyntaxError {
 /// Corrects every row of a CSV path.
 pub fn apply(src: &[u8], correction: &Correction) -> Result<Applied, SyntaxError> {
     let Some((header, start)) = find_header(src)? else {
-        return Ok(Applied {
-            output: src.to_vec(),
-            poses: 0,
-            warnings: Vec::new(),
-        });
+        return Ok(Applied::unchanged(src));
     };
     let mut output = Vec::with_capacity(src.len() + src.len() / 8 + 64);
     output.extend_from_slice(&src[..start]);

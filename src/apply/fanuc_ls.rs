@@ -185,11 +185,7 @@ pub fn apply(src: &[u8], correction: &Correction) -> Result<Applied, SyntaxError
     let mut poses = 0;
     let mut seen = Seen::default();
     let Some(start) = pos_section(src) else {
-        return Ok(Applied {
-            output: src.to_vec(),
-            poses,
-            warnings: Vec::new(),
-        });
+        return Ok(Applied::unchanged(src));
     };
     let mut c = Cursor::new(src, start);
     loop {
@@ -257,11 +253,11 @@ pub fn apply(src: &[u8], correction: &Correction) -> Result<Applied, SyntaxError
             poses += 1;
         }
     }
-    Ok(Applied {
-        output: splice.finish(),
+    Ok(Applied::spliced(
+        splice,
         poses,
-        warnings: seen.warnings(correction.frame),
-    })
+        seen.warnings(correction.frame),
+    ))
 }
 
 /// All six fields, if all six are there.

@@ -191,11 +191,7 @@ pub fn apply(src: &[u8], correction: &Correction) -> Result<Applied, SyntaxError
     for (field, value, decimals) in &edits {
         splice.replace(field, *value, *decimals);
     }
-    Ok(Applied {
-        output: splice.finish(),
-        poses: parser.poses,
-        warnings: Vec::new(),
-    })
+    Ok(Applied::spliced(splice, parser.poses, None))
 }
 
 #[cfg(test)]

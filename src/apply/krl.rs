@@ -199,19 +199,13 @@ pub fn apply(src: &[u8], correction: &Correction) -> Result<Applied, SyntaxError
         }
         c.skip_line();
     }
-    let warnings = if joints.is_empty() {
-        Vec::new()
-    } else {
-        vec![format!(
+    let joints_left = (!joints.is_empty()).then(|| {
+        format!(
             "joint values left as they are (a frame correction cannot move joint angles): {}",
             joints.join(", ")
-        )]
-    };
-    Ok(Applied {
-        output: splice.finish(),
-        poses,
-        warnings,
-    })
+        )
+    });
+    Ok(Applied::spliced(splice, poses, joints_left))
 }
 
 #[cfg(test)]

@@ -173,6 +173,31 @@ pub struct Applied {
     pub warnings: Vec<String>,
 }
 
+impl Applied {
+    /// The text as it was: there is nothing to correct in it.
+    pub(crate) fn unchanged(src: &[u8]) -> Self {
+        Self {
+            output: src.to_vec(),
+            poses: 0,
+            warnings: Vec::new(),
+        }
+    }
+
+    /// What a pass over a program gave: the spliced text, how many poses it corrected, and
+    /// the warnings.
+    pub(crate) fn spliced(
+        splice: splice::Splice<'_>,
+        poses: usize,
+        warnings: impl IntoIterator<Item = String>,
+    ) -> Self {
+        Self {
+            output: splice.finish(),
+            poses,
+            warnings: warnings.into_iter().collect(),
+        }
+    }
+}
+
 /// What [`apply_file`] did.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Report {

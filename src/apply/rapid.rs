@@ -239,11 +239,7 @@ pub fn apply(src: &[u8], correction: &Correction) -> Result<Applied, SyntaxError
             _ => c.pos += 1,
         }
     }
-    Ok(Applied {
-        output: walk.splice.finish(),
-        poses: walk.poses,
-        warnings: Vec::new(),
-    })
+    Ok(Applied::spliced(walk.splice, walk.poses, None))
 }
 
 /// After the word `robtarget`: the declared name, dimensions and a literal value.

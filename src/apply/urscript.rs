@@ -123,19 +123,13 @@ pub fn apply(src: &[u8], correction: &Correction) -> Result<Applied, SyntaxError
             }
         }
     }
-    let warnings = if relative > 0 {
-        vec![format!(
+    let offsets_left = (relative > 0).then(|| {
+        format!(
             "{relative} pose literal(s) that are offsets from another pose (set_tcp, later \
              arguments of pose_trans and pose_add) left as they are"
-        )]
-    } else {
-        Vec::new()
-    };
-    Ok(Applied {
-        output: splice.finish(),
-        poses,
-        warnings,
-    })
+        )
+    });
+    Ok(Applied::spliced(splice, poses, offsets_left))
 }
 
 #[cfg(test)]

@@ -1,6 +1,6 @@
-//! What the hardening tests share (`soak.rs`, `kill_upload.rs`, `security.rs`): the example
-//! cells, real peers on loopback and pseudo-terminals, the binary, and the sockets a process
-//! listens on.
+//! What the hardening and command-line tests share (`soak.rs`, `kill_upload.rs`, `security.rs`,
+//! `drivers_cli.rs`): the example cells, real peers on loopback and pseudo-terminals, the binary,
+//! and the sockets a process listens on.
 
 #![allow(dead_code)]
 
