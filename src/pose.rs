@@ -295,8 +295,16 @@ impl VendorPoses {
     }
 
     /// The pose as readable lines, one per vendor, with `decimals` digits after the point
-    /// for lengths and angles.
+    /// for lengths and angles: the vendor and its order of numbers, then the numbers.
     pub fn lines(&self, decimals: usize) -> Vec<String> {
+        self.rows(decimals)
+            .into_iter()
+            .map(|(label, numbers)| format!("{label:<22} {numbers}"))
+            .collect()
+    }
+
+    /// [`Self::lines`] as `(label, numbers)` pairs, for a caller that lays them out itself.
+    pub fn rows(&self, decimals: usize) -> Vec<(&'static str, String)> {
         let d = decimals;
         let list = |v: &[f64], prec: usize| {
             v.iter()
@@ -307,23 +315,29 @@ impl VendorPoses {
         let [x, y, z, ..] = self.fanuc;
         let xyz = list(&[x, y, z], d);
         vec![
-            format!(
-                "FANUC   X,Y,Z,W,P,R    {xyz}, {}",
-                list(&self.fanuc[3..], d)
+            (
+                "FANUC   X,Y,Z,W,P,R",
+                format!("{xyz}, {}", list(&self.fanuc[3..], d)),
             ),
-            format!("KUKA    X,Y,Z,A,B,C    {xyz}, {}", list(&self.kuka[3..], d)),
-            format!(
-                "ABB     [x,y,z],[q]    [{xyz}], [{}]",
-                list(&self.abb[3..], d + 3)
+            (
+                "KUKA    X,Y,Z,A,B,C",
+                format!("{xyz}, {}", list(&self.kuka[3..], d)),
             ),
-            format!(
-                "Yaskawa X,Y,Z,Rx,Ry,Rz {xyz}, {}",
-                list(&self.yaskawa[3..], d)
+            (
+                "ABB     [x,y,z],[q]",
+                format!("[{xyz}], [{}]", list(&self.abb[3..], d + 3)),
             ),
-            format!(
-                "UR      p[x,y,z,r]     p[{}, {}]",
-                list(&self.ur[..3], d + 3),
-                list(&self.ur[3..], d + 3)
+            (
+                "Yaskawa X,Y,Z,Rx,Ry,Rz",
+                format!("{xyz}, {}", list(&self.yaskawa[3..], d)),
+            ),
+            (
+                "UR      p[x,y,z,r]",
+                format!(
+                    "p[{}, {}]",
+                    list(&self.ur[..3], d + 3),
+                    list(&self.ur[3..], d + 3)
+                ),
             ),
         ]
     }

@@ -260,6 +260,26 @@ fn result_screen_shows_vendor_formats_residual_bars_and_the_demo_check() {
     assert!(text.contains("Every touch is there."), "{text}");
 }
 
+/// On a 120-column terminal the numbers of a vendor format get a line of their own rather
+/// than being broken across two.
+#[test]
+fn vendor_numbers_are_not_broken_on_a_narrow_screen() {
+    let dir = tempfile::tempdir().unwrap();
+    let (model, _, _) = circle_datum_result(dir.path());
+    let text = screen(&model, 120, 40);
+    let fanuc = text
+        .lines()
+        .position(|l| l.contains("FANUC   X,Y,Z,W,P,R"))
+        .unwrap();
+    let numbers = text.lines().nth(fanuc + 1).unwrap();
+    let values = numbers.split('│').find(|part| part.contains(", ")).unwrap();
+    assert_eq!(values.trim().split(", ").count(), 6, "{text}");
+    assert!(!text.contains("FANUC   X,Y,Z,W,P,R    1"), "{text}");
+    // Where there is room, each vendor is one line.
+    let wide = screen(&model, 160, 50);
+    assert!(wide.contains("FANUC   X,Y,Z,W,P,R    1"), "{wide}");
+}
+
 #[test]
 fn result_screen_shows_how_far_to_trust_the_result() {
     let dir = tempfile::tempdir().unwrap();

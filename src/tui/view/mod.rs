@@ -20,9 +20,11 @@ mod upload;
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::style::{Color, Style};
+use ratatui::text::Line;
 use ratatui::widgets::{Block, Borders, Paragraph, Wrap};
 
 use super::model::{Model, Screen};
+use crate::pose::VendorPoses;
 
 /// The smallest terminal the panels fit in.
 pub const MIN_WIDTH: u16 = 80;
@@ -89,6 +91,24 @@ fn panel(title: impl std::fmt::Display) -> Block<'static> {
         .borders(Borders::ALL)
         .border_style(Style::new().fg(Color::DarkGray))
         .title(format!(" {title} "))
+}
+
+/// A pose in the first `count` vendor formats, indented, for a panel `width` columns wide
+/// (borders included): one line a vendor where it fits, else the vendor on one line and its
+/// numbers on the next, so that no line of numbers is broken.
+fn vendor_lines(pose: &nalgebra::Isometry3<f64>, width: u16, count: usize) -> Vec<Line<'static>> {
+    let inner = usize::from(width.saturating_sub(2));
+    let mut lines = Vec::new();
+    for (label, numbers) in VendorPoses::of(pose).rows(3).into_iter().take(count) {
+        let one = format!("  {label:<22} {numbers}");
+        if one.chars().count() <= inner {
+            lines.push(Line::from(one));
+        } else {
+            lines.push(Line::from(format!("  {label}")));
+            lines.push(Line::from(format!("    {numbers}")));
+        }
+    }
+    lines
 }
 
 /// `x, y, z` with three decimals.

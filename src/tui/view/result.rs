@@ -7,24 +7,18 @@ use ratatui::style::{Color, Modifier, Style};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Wrap};
 
-use super::{panel, plan, xyz};
-use crate::pose::VendorPoses;
+use super::{panel, plan, vendor_lines, xyz};
 use crate::session::ResultView;
 use crate::session::demo::hidden_check;
 use crate::tui::model::Model;
 
-fn frame_lines(view: &ResultView) -> Vec<Line<'static>> {
+fn frame_lines(view: &ResultView, width: u16) -> Vec<Line<'static>> {
     let bold = Style::new().add_modifier(Modifier::BOLD);
     let mut lines = Vec::new();
     let mut poses = |title: &str, pose: Option<nalgebra::Isometry3<f64>>| {
         if let Some(pose) = pose {
             lines.push(Line::from(Span::styled(title.to_string(), bold)));
-            lines.extend(
-                VendorPoses::of(&pose)
-                    .lines(3)
-                    .into_iter()
-                    .map(|l| Line::from(format!("  {l}"))),
-            );
+            lines.extend(vendor_lines(&pose, width, usize::MAX));
         }
     };
     poses("measured frame (upload this)", view.measured_frame().ok());
@@ -55,7 +49,7 @@ pub fn render(model: &Model, frame: &mut Frame, area: Rect) {
                 "{} from {} touches",
                 view.method, result.touches
             ))];
-            lines.extend(frame_lines(view));
+            lines.extend(frame_lines(view, area.width));
             lines.extend(super::quality::lines(view));
             if let Some(check) = model
                 .cell

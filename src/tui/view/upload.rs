@@ -6,23 +6,23 @@ use ratatui::style::{Color, Modifier, Style};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Clear, Paragraph, Wrap};
 
-use super::panel;
-use crate::pose::VendorPoses;
+use super::{panel, vendor_lines};
 use crate::tui::model::{Model, UploadStage};
 
-fn pose_lines(title: &str, pose: Option<&nalgebra::Isometry3<f64>>) -> Vec<Line<'static>> {
+/// How much of the screen's width the popup takes.
+const POPUP_PERCENT: u16 = 80;
+
+fn pose_lines(
+    title: &str,
+    pose: Option<&nalgebra::Isometry3<f64>>,
+    width: u16,
+) -> Vec<Line<'static>> {
     let mut lines = vec![Line::from(Span::styled(
         title.to_string(),
         Style::new().add_modifier(Modifier::BOLD),
     ))];
     match pose {
-        Some(pose) => lines.extend(
-            VendorPoses::of(pose)
-                .lines(3)
-                .into_iter()
-                .take(2)
-                .map(|l| Line::from(format!("  {l}"))),
-        ),
+        Some(pose) => lines.extend(vendor_lines(pose, width, 2)),
         None => lines.push(Line::from("  (the controller did not say)")),
     }
     lines
@@ -44,8 +44,9 @@ pub fn render_popup(model: &Model, frame: &mut Frame, area: Rect) {
                 format!("Write user frame {frame_number} on {}?", model.cell.link),
                 Style::new().fg(Color::Cyan).add_modifier(Modifier::BOLD),
             ))];
-            lines.extend(pose_lines("it holds now", old.as_ref()));
-            lines.extend(pose_lines("new", Some(new)));
+            let popup_width = area.width * POPUP_PERCENT / 100;
+            lines.extend(pose_lines("it holds now", old.as_ref(), popup_width));
+            lines.extend(pose_lines("new", Some(new), popup_width));
             let warnings = model
                 .session
                 .as_ref()
@@ -73,7 +74,10 @@ pub fn render_popup(model: &Model, frame: &mut Frame, area: Rect) {
         UploadStage::Idle | UploadStage::Done(_) | UploadStage::Failed(_) => return,
     };
     let height = (lines.len() as u16 + 2).min(area.height);
-    let popup = area.centered(Constraint::Percentage(80), Constraint::Length(height));
+    let popup = area.centered(
+        Constraint::Percentage(POPUP_PERCENT),
+        Constraint::Length(height),
+    );
     frame.render_widget(Clear, popup);
     frame.render_widget(
         Paragraph::new(lines)
