@@ -1,5 +1,6 @@
 //! The binary in a real terminal (tmux): a complete circle-datum session on the demo cell with
-//! upload, the terminal restored after `q` and after SIGTERM, and `kill -9` at random moments
+//! upload, the terminal restored after `q`, after SIGTERM, SIGINT and SIGHUP and after a panic,
+//! and `kill -9` at random moments
 //! followed by `--resume` (every touch shown as captured is in the journal and comes back).
 //!
 //! Skips, saying so, only when tmux is not installed (`apt-get install -y tmux`).
@@ -148,9 +149,22 @@ fn child_of(parent: u32) -> Option<u32> {
 
 /// The pane command: the program, then its exit code and whether the terminal is cooked again.
 fn shell_command(args: &str) -> String {
+    command_then_terminal_state(&format!("{BIN} {args}"))
+}
+
+/// `command`, then its exit code and whether the terminal is cooked again.
+fn command_then_terminal_state(command: &str) -> String {
     format!(
-        "{BIN} {args}; echo EXITED $?; stty -a | tr ' ;' '\\n\\n' | grep -x -e icanon -e -icanon -e echo -e -echo | tr '\\n' ' '; echo; sleep 60"
+        "{command}; echo EXITED $?; stty -a | tr ' ;' '\\n\\n' | grep -x -e icanon -e -icanon -e echo -e -echo | tr '\\n' ' '; echo; sleep 60"
     )
+}
+
+/// Asserts that the pane's terminal is cooked again (line editing and echo on).
+fn assert_cooked(screen: &str, what: &str) {
+    assert!(
+        screen.contains("icanon") && !screen.contains("-icanon") && !screen.contains("-echo"),
+        "{what} left raw mode on:\n{screen}"
+    );
 }
 
 /// The touches the screen shows as captured: (role, index from 0, snapshot seq).
@@ -308,10 +322,60 @@ fn sigterm_and_sigint_restore_the_terminal() {
         assert!(status.success());
         let screen = t.wait_for("icanon", 10.0);
         assert!(screen.contains("EXITED 0"), "SIG{signal}:\n{screen}");
-        assert!(
-            screen.contains("icanon") && !screen.contains("-icanon") && !screen.contains("-echo"),
-            "SIG{signal} left raw mode on:\n{screen}"
+        assert_cooked(&screen, &format!("SIG{signal}"));
+    }
+}
+
+/// A panic on the UI's main thread or on a worker: the terminal is restored (cooked, main
+/// screen) *before* the panic is reported, so the report stays readable on the main screen,
+/// and a worker's panic ends the event loop. `examples/panic_in_tui.rs` panics under the
+/// product's own `TerminalGuard` and panic hook.
+#[test]
+fn a_panic_restores_the_terminal_before_it_is_reported() {
+    if !have_tmux() {
+        return;
+    }
+    // The examples sit next to the test binaries' `deps` folder. `cargo test` builds them;
+    // `cargo test --test tui_tmux` does not, so build it then.
+    let profile_dir = std::env::current_exe()
+        .unwrap()
+        .parent()
+        .and_then(Path::parent)
+        .unwrap()
+        .to_path_buf();
+    let example = profile_dir.join("examples/panic_in_tui");
+    if !example.exists() {
+        let mut build = Command::new(env!("CARGO"));
+        build.args(["build", "--example", "panic_in_tui"]);
+        if profile_dir.ends_with("release") {
+            build.arg("--release");
+        }
+        assert!(build.status().unwrap().success(), "building the example");
+    }
+    for (which, exit) in [("worker", 3), ("main", 101)] {
+        let dir = tempfile::tempdir().unwrap();
+        let command = format!("{} {which}", example.display());
+        let t = Tmux::start(
+            &format!("panic{which}"),
+            dir.path(),
+            &command_then_terminal_state(&command),
         );
+        let screen = t.wait_for("icanon", 15.0);
+        assert!(
+            screen.contains(&format!("EXITED {exit}")),
+            "{which}:\n{screen}"
+        );
+        assert!(
+            screen.contains("panicked on purpose") && !screen.contains("UP AND RUNNING"),
+            "{which}: the report is not on the main screen:\n{screen}"
+        );
+        let alternate = t.tmux(&["display", "-p", "-t", "t", "#{alternate_on}"]);
+        assert_eq!(
+            alternate.trim(),
+            "0",
+            "{which}: still on the alternate screen"
+        );
+        assert_cooked(&screen, &format!("a {which} panic"));
     }
 }
 
