@@ -1,7 +1,7 @@
 //! The binary in a real terminal (tmux): a complete circle-datum session on the demo cell with
 //! upload, the terminal restored after `q`, after SIGTERM, SIGINT and SIGHUP and after a panic,
-//! and `kill -9` at random moments
-//! followed by `--resume` (every touch shown as captured is in the journal and comes back).
+//! and `kill -9` at random moments followed by `--resume` (every touch shown as captured is in
+//! the journal and comes back).
 //!
 //! Skips, saying so, only when tmux is not installed (`apt-get install -y tmux`).
 
