@@ -420,6 +420,9 @@ fn demo_runs_every_recorded_session_through_upload_and_replays_it() {
             out.contains(&format!("session   {method} on cell plc-modbus-f32")),
             "{out}"
         );
+        // How far to trust it, as the TUI shows it.
+        assert!(out.contains("trust     95%  "), "{method}: {out}");
+        assert!(out.contains("(noise 0.050 mm)"), "{method}: {out}");
         if method == "tcp" {
             assert!(out.contains("tool flange_T_tcp"), "{out}");
         } else {

@@ -25,6 +25,7 @@ pub mod sample;
 pub mod setup;
 pub mod state;
 pub mod still;
+pub mod trust;
 pub mod upload;
 
 pub use arm::Arm;

@@ -5,6 +5,7 @@ use std::fmt::Write;
 use super::event::SolveResult;
 use super::result_view::ResultView;
 use super::state::SessionState;
+use super::trust::trust_lines;
 use crate::pose::{VendorPoses, isometry_from_rows};
 
 /// The report of a session's state with `result` (the one recomputed, or the journaled one).
@@ -90,6 +91,9 @@ fn write_result(out: &mut String, result: &SolveResult, view: &ResultView) {
             format!("{} #{}", p.role, p.index + 1),
             p.error
         );
+    }
+    for line in trust_lines(view) {
+        let _ = writeln!(out, "trust     {}", line.text);
     }
     for w in &view.warnings {
         let _ = writeln!(out, "warning   {}", w.text());
