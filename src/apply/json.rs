@@ -32,6 +32,35 @@ struct Parser<'a> {
     delta: nalgebra::Isometry3<f64>,
 }
 
+/// Checks RFC 8259's grammar of a number, `-?(0|[1-9][0-9]*)(.[0-9]+)?([eE][+-]?[0-9]+)?`,
+/// which is stricter than the numbers of the other formats: what is read here is written back
+/// in the same style, and must stay JSON.
+fn json_number(token: &[u8]) -> Result<(), &'static str> {
+    let body = token.strip_prefix(b"-").unwrap_or(token);
+    let int_len = body.iter().take_while(|c| c.is_ascii_digit()).count();
+    match (int_len, body.first()) {
+        (0, Some(b'+')) => return Err("JSON has no `+` sign"),
+        (0, _) => return Err("JSON wants a digit before the point"),
+        (2.., Some(b'0')) => return Err("JSON allows no leading zeros"),
+        _ => {}
+    }
+    let rest = &body[int_len..];
+    let rest = match rest.strip_prefix(b".") {
+        Some(fraction) => {
+            let digits = fraction.iter().take_while(|c| c.is_ascii_digit()).count();
+            if digits == 0 {
+                return Err("JSON wants a digit after the point");
+            }
+            &fraction[digits..]
+        }
+        None => rest,
+    };
+    match rest {
+        [] | [b'e' | b'E', ..] => Ok(()),
+        _ => Err("unexpected characters in the number"),
+    }
+}
+
 impl Parser<'_> {
     fn value(&mut self, depth: usize) -> Result<Option<Field>, SyntaxError> {
         if depth > MAX_DEPTH {
@@ -42,7 +71,21 @@ impl Parser<'_> {
             Some(b'{') => self.object(depth + 1).map(|()| None),
             Some(b'[') => self.array(depth + 1).map(|()| None),
             Some(b'"') => self.c.skip_string(true).map(|()| None),
-            Some(b'-' | b'0'..=b'9') => self.c.number("JSON value").map(Some),
+            Some(b'-' | b'0'..=b'9') => {
+                let field = self.c.number("JSON value")?;
+                let token = &self.c.src[field.span.clone()];
+                if let Err(why) = json_number(token) {
+                    return Err(SyntaxError::at(
+                        self.c.src,
+                        field.span.start,
+                        format!(
+                            "{} is not a JSON number: {why}",
+                            String::from_utf8_lossy(token)
+                        ),
+                    ));
+                }
+                Ok(Some(field))
+            }
             Some(c) if c.is_ascii_alphabetic() => match self.c.ident() {
                 Some(b"true" | b"false" | b"null") => Ok(None),
                 _ => Err(self.c.error("expected a JSON value")),
@@ -233,5 +276,31 @@ mod tests {
         assert_eq!((err.line, err.column), (2, 4));
         assert!(run("[1] x").is_err());
         assert!(run(&"[".repeat(300)).is_err());
+    }
+
+    #[test]
+    fn numbers_must_be_json_numbers_so_that_the_output_stays_json() {
+        for (bad, why) in [
+            ("-.5", "digit before the point"),
+            ("-082.0", "no leading zeros"),
+            ("00", "no leading zeros"),
+            ("1.", "digit after the point"),
+        ] {
+            let text = format!("{{\"x\": 1, \"y\": 2, \"z\": {bad}}}");
+            let err = apply(text.as_bytes(), &shift(1.0, 0.0, 0.0)).unwrap_err();
+            assert!(
+                err.message.contains("is not a JSON number") && err.message.contains(why),
+                "{bad}: {}",
+                err.message
+            );
+            assert_eq!(err.column, 23, "{bad}");
+        }
+        for good in ["0", "-0.5", "10", "1.25e-3", "-0E+2", "0.0"] {
+            let text = format!("{{\"x\": 1, \"y\": 2, \"z\": {good}}}");
+            assert!(
+                apply(text.as_bytes(), &shift(1.0, 0.0, 0.0)).is_ok(),
+                "{good}"
+            );
+        }
     }
 }
