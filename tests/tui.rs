@@ -504,3 +504,17 @@ fn the_plans_promise_is_shown_before_the_first_touch() {
         &["no preview: the layout is chosen"],
     );
 }
+
+/// On the smallest terminal the step panel keeps what to touch and whether Enter will take
+/// it; the hint and the nominal position are what it cuts.
+#[test]
+fn the_smallest_screen_keeps_the_step_and_the_arm_state() {
+    let dir = tempfile::tempdir().unwrap();
+    let (mut model, mut op) = cell_model(&dir.path().join("j.jsonl"), "three-point");
+    op.hold_on_target(model.session.as_mut().unwrap());
+    model.live = model.session.as_ref().unwrap().latest().cloned();
+    let text = screen(&model, 80, 24);
+    assert_shows(&text, &["Touch origin #1", "arm: STILL"]);
+    let wide = screen(&model, 160, 50);
+    assert_shows(&wide, &["nominal near 800.000, -150.000, 400.000"]);
+}

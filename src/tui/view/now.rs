@@ -6,9 +6,14 @@ use ratatui::style::{Color, Modifier, Style};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Wrap};
 
-use super::{panel, xyz};
+use super::panel;
 use crate::session::{Session, Target};
 use crate::tui::model::Model;
+
+/// `x, y, z` in mm, three decimals, without the padding of the aligned panels.
+fn compact(p: &[f64; 3]) -> String {
+    format!("{:.3}, {:.3}, {:.3}", p[0], p[1], p[2])
+}
 
 fn step_lines(session: &Session) -> Vec<Line<'static>> {
     let state = session.state();
@@ -29,7 +34,7 @@ fn step_lines(session: &Session) -> Vec<Line<'static>> {
                 Line::from(format!("  {}", plan.hint)),
             ];
             if let Some(near) = plan.target(index) {
-                lines.push(Line::from(format!("  nominal near {}", xyz(&near))));
+                lines.push(Line::from(format!("  nominal near {}", compact(&near))));
             }
             lines
         }
@@ -38,7 +43,7 @@ fn step_lines(session: &Session) -> Vec<Line<'static>> {
             vec![
                 Line::from(Span::styled(format!("Verify: touch {}", point.name), bold)),
                 Line::from(format!("  {}", point.hint)),
-                Line::from(format!("  nominal at {}", xyz(&point.nominal))),
+                Line::from(format!("  nominal at {}", compact(&point.nominal))),
             ]
         }
         Target::Nothing => vec![
@@ -78,7 +83,10 @@ pub fn render(model: &Model, frame: &mut Frame, area: Rect) {
     let Some(session) = &model.session else {
         return;
     };
-    let mut lines = step_lines(session);
+    // What to do and whether Enter will take it come first: on a small terminal the hint
+    // and the nominal position are what the panel cuts.
+    let mut step = step_lines(session).into_iter();
+    let mut lines: Vec<Line> = step.next().into_iter().collect();
     lines.push(stillness_line(session));
     if let Some(err) = session.solve_error() {
         lines.push(Line::from(Span::styled(
@@ -86,6 +94,7 @@ pub fn render(model: &Model, frame: &mut Frame, area: Rect) {
             Style::new().fg(Color::Red),
         )));
     }
+    lines.extend(step);
     frame.render_widget(
         Paragraph::new(lines)
             .block(panel("Now"))
