@@ -65,6 +65,17 @@ pub enum PoseError {
         /// Which pose.
         what: String,
     },
+    /// A quaternion so long that its length is not a finite number (or nearly so).
+    #[error(
+        "{what}: the quaternion's length {length:e} is out of range: a rotation is written as a \
+         unit quaternion"
+    )]
+    HugeQuaternion {
+        /// Which pose.
+        what: String,
+        /// Its length.
+        length: f64,
+    },
     /// A pose written as text could not be read.
     #[error("{what}: {message}")]
     Parse {
@@ -232,9 +243,16 @@ pub fn from_abb(xyzq: [f64; 7], what: &str) -> Result<Isometry3<f64>, PoseError>
     check_finite(&xyzq, what)?;
     let [x, y, z, w, i, j, k] = xyzq;
     let q = nalgebra::Quaternion::new(w, i, j, k);
-    if q.norm() < 1e-12 {
+    let length = q.norm();
+    if length < 1e-12 {
         return Err(PoseError::ZeroQuaternion {
             what: what.to_string(),
+        });
+    }
+    if length > 1e12 {
+        return Err(PoseError::HugeQuaternion {
+            what: what.to_string(),
+            length,
         });
     }
     Ok(Isometry3::from_parts(

@@ -185,5 +185,13 @@ mod tests {
             .corrected(&[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], &Isometry3::identity())
             .unwrap_err();
         assert!(err.to_string().contains("zero length"), "{err}");
+        // Squares that overflow: no finite length, so no rotation (and no text to write back).
+        let err = Convention::Abb
+            .corrected(
+                &[0.0, 0.0, 0.0, 0.5, 1e200, 0.5, 0.5],
+                &Isometry3::identity(),
+            )
+            .unwrap_err();
+        assert!(err.to_string().contains("out of range"), "{err}");
     }
 }
