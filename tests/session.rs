@@ -14,6 +14,7 @@ use nalgebra::Isometry3;
 use session_support::{Operator, STILL, cell, delta, peer};
 use teach_station::cell::Cell;
 use teach_station::pose::isometry_from_rows;
+use teach_station::session::ResultView;
 use teach_station::session::cell_setup::setup_of;
 use teach_station::session::event::Event;
 use teach_station::session::preview::preview;
@@ -543,4 +544,52 @@ fn the_plans_preview_promises_what_the_session_delivers() {
         eprintln!("{method}: {promised:?}");
     }
     assert_eq!(preview(&setup, "tcp").unwrap(), None);
+}
+
+/// The demo's check against the hidden offset is honest: in 100 simulated sessions per method
+/// (the cell's planned touches on the real part, noise 0.05 mm per axis), about one part
+/// feature in twenty falls outside the result's own 95% bound there. The features move
+/// together with the frame, so some sessions have several outside and most none.
+#[test]
+fn the_demo_checks_95_percent_bounds_hold_on_the_part() {
+    use rand::SeedableRng;
+    use rand_distr::{Distribution, Normal};
+    use teach_station::session::demo::{hidden_check, part_features};
+
+    let cell = cell();
+    let hidden = delta(&cell);
+    let features = part_features(&cell);
+    let noise = Normal::new(0.0, cell.file.touch.noise_mm).unwrap();
+    for method in [
+        "three-point",
+        "four-point",
+        "orthogonal-planes",
+        "circle-datum",
+        "best-fit",
+    ] {
+        let state = SessionState::new(setup(&cell).start(method, "x").unwrap()).unwrap();
+        let planned = state.planned_points_file().unwrap();
+        let mut rng = rand::rngs::StdRng::seed_from_u64(7);
+        let (mut outside, mut compared) = (0, 0);
+        for _ in 0..100 {
+            let mut doc = planned.clone();
+            for (_, list) in doc["measured"].as_object_mut().unwrap().iter_mut() {
+                for p in list.as_array_mut().unwrap() {
+                    let q: [f64; 3] = serde_json::from_value(p.clone()).unwrap();
+                    let real = hidden * nalgebra::Point3::from(q);
+                    *p = serde_json::json!(real.coords.map(|c| c + noise.sample(&mut rng)));
+                }
+            }
+            let file = teach_station::calib::points_file::parse(&doc.to_string(), "t").unwrap();
+            let solution =
+                serde_json::to_value(teach_station::calib::solve(&file).unwrap()).unwrap();
+            let view = ResultView::of(&solution).unwrap();
+            let check = hidden_check(&view, &hidden, &features).unwrap();
+            outside += check.outside_95.unwrap();
+            compared += check.features;
+        }
+        let rate = outside as f64 / compared as f64;
+        eprintln!("{method}: {rate:.3} of the features outside their 95% bound");
+        assert!((0.02..=0.10).contains(&rate), "{method}: {rate}");
+    }
 }

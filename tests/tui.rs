@@ -247,7 +247,7 @@ fn result_screen_shows_vendor_formats_residual_bars_and_the_demo_check() {
             "Residuals (mm)",
             "circle #1",
             "feature #1",
-            "demo check: every part feature within",
+            "demo check: every feature of the part within",
             "Verify: touch origin #1",
         ],
     );

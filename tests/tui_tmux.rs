@@ -246,7 +246,7 @@ fn a_complete_circle_datum_session_with_upload() {
     // The demo's result against the simulator's hidden offset, on the part: within the noise
     // (0.05 mm per axis per touch) as a 30 mm circle amplifies it.
     let within: f64 = screen
-        .split("every part feature within ")
+        .split("every feature of the part within ")
         .nth(1)
         .and_then(|rest| rest.split_whitespace().next())
         .and_then(|v| v.parse().ok())

@@ -474,6 +474,19 @@ impl Uncertainty {
     pub fn matrix(&self) -> Matrix6<f64> {
         Matrix6::from_fn(|r, c| self.covariance[r][c])
     }
+
+    /// The 3x3 covariance of where a frame result `base_T_measured` puts a point of the part
+    /// (base, mm): the frame's covariance carried to the point.
+    pub fn spread_at(&self, base_T_measured: &Isometry3<f64>, point: &Point3<f64>) -> Matrix3<f64> {
+        let j = point_jacobian(&(point - Point3::from(base_T_measured.translation.vector)));
+        j * self.matrix() * j.transpose()
+    }
+
+    /// The radius that holds, with 95% probability, the error of where a frame result puts a
+    /// point of the part (base, mm).
+    pub fn bound_95_at(&self, base_T_measured: &Isometry3<f64>, point: &Point3<f64>) -> f64 {
+        norm_quantile(&self.spread_at(base_T_measured, point), 0.95)
+    }
 }
 
 /// The uncertainty of a fit: the covariance at noise `sigma`, the check points (nominal

@@ -16,7 +16,7 @@ use serde::{Deserialize, Serialize};
 use super::CalibError;
 use super::solution::{FrameSolution, ToolSolution};
 use super::stats::{chi2_sf, norm_quantile};
-use super::uncertainty::{Uncertainty, point_jacobian};
+use super::uncertainty::Uncertainty;
 
 /// A verify touch against the result.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -100,9 +100,8 @@ pub fn verify_point(
     predicted: &Point3<f64>,
     touched: &Point3<f64>,
 ) -> VerifyCheck {
-    let j = point_jacobian(&(predicted - Point3::from(base_T_measured.translation.vector)));
-    let spread =
-        j * u.matrix() * j.transpose() + Matrix3::identity() * (u.touch_noise * u.touch_noise);
+    let spread = u.spread_at(base_T_measured, predicted)
+        + Matrix3::identity() * (u.touch_noise * u.touch_noise);
     check(name, *predicted, *touched, spread)
 }
 

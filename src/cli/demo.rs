@@ -50,9 +50,10 @@ pub fn run(args: Args) -> anyhow::Result<ExitCode> {
         .and_then(|view| hidden_check(view, &outcome.hidden, &part_features(&cell)))
     {
         text += &format!(
-            "demo      against the simulator's hidden part offset: every feature of the part \
-             within {:.4} mm, rotation within {:.5} deg (touch noise {} mm per axis)\n",
-            check.on_part_mm, check.angle_deg, cell.file.touch.noise_mm
+            "demo      against the simulator's hidden part offset (touch noise {} mm per axis): \
+             {}\n",
+            cell.file.touch.noise_mm,
+            check.text()
         );
     }
     text += &format!(

@@ -90,7 +90,8 @@ pub fn recording(method: &str) -> PathBuf {
         .join(format!("{method}.jsonl"))
 }
 
-/// How well a result found the simulator's hidden offset, where it matters: on the part.
+/// How well a result found the simulator's hidden offset, where it matters: on the part, and
+/// whether the result's own 95% figures held it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HiddenCheck {
     /// The largest distance between where the result and where the hidden offset put a
@@ -98,6 +99,33 @@ pub struct HiddenCheck {
     pub on_part_mm: f64,
     /// The angle between the found and the hidden rotation (deg).
     pub angle_deg: f64,
+    /// The features compared.
+    pub features: usize,
+    /// How many of them lie outside the 95% bound the result gives at that feature (about one
+    /// in twenty is expected); None for a result without uncertainty.
+    pub outside_95: Option<usize>,
+    /// The largest of those bounds (mm).
+    pub largest_bound_mm: Option<f64>,
+}
+
+impl HiddenCheck {
+    /// The check in one line, for the screen and the report.
+    pub fn text(&self) -> String {
+        let bounds = match (self.outside_95, self.largest_bound_mm) {
+            (Some(outside), Some(bound)) => format!(
+                "; {outside} of {} features beyond the result's own 95% bound there (the \
+                 largest bound {bound:.3} mm; one in twenty on average, but they move together \
+                 with the frame: most sessions have none, some many)",
+                self.features
+            ),
+            _ => String::new(),
+        };
+        format!(
+            "every feature of the part within {:.4} mm of where the simulator's hidden offset \
+             puts it, rotation within {:.5} deg{bounds}",
+            self.on_part_mm, self.angle_deg
+        )
+    }
 }
 
 /// Compares a result's base correction with the hidden offset over the part's features
@@ -108,16 +136,31 @@ pub fn hidden_check(
     features: &[[f64; 3]],
 ) -> Option<HiddenCheck> {
     let found = view.base_correction().ok()?;
-    let on_part_mm = features
+    let frame = view.measured_frame().ok()?;
+    let compared: Vec<(f64, Option<f64>)> = features
         .iter()
         .map(|p| {
             let p = nalgebra::Point3::from(*p);
-            (found * p - hidden * p).norm()
+            let at = found * p;
+            let bound = view
+                .uncertainty
+                .as_ref()
+                .map(|u| u.bound_95_at(&frame, &at));
+            ((at - hidden * p).norm(), bound)
         })
-        .fold(0.0, f64::max);
+        .collect();
+    let bounds: Option<Vec<f64>> = compared.iter().map(|c| c.1).collect();
     Some(HiddenCheck {
-        on_part_mm,
+        on_part_mm: compared.iter().map(|c| c.0).fold(0.0, f64::max),
         angle_deg: found.rotation.angle_to(&hidden.rotation).to_degrees(),
+        features: compared.len(),
+        outside_95: bounds.as_ref().map(|_| {
+            compared
+                .iter()
+                .filter(|(error, bound)| bound.is_some_and(|b| *error > b))
+                .count()
+        }),
+        largest_bound_mm: bounds.map(|b| b.into_iter().fold(0.0, f64::max)),
     })
 }
 

@@ -58,11 +58,7 @@ pub fn render(model: &Model, frame: &mut Frame, area: Rect) {
                 .and_then(|(offset, features)| hidden_check(view, offset, features))
             {
                 lines.push(Line::from(Span::styled(
-                    format!(
-                        "demo check: every part feature within {:.3} mm of where the simulator's \
-                         hidden offset puts it (rotation {:.4} deg)",
-                        check.on_part_mm, check.angle_deg
-                    ),
+                    format!("demo check: {}", check.text()),
                     Style::new().fg(Color::Magenta),
                 )));
             }
