@@ -421,7 +421,10 @@ fn demo_runs_every_recorded_session_through_upload_and_replays_it() {
             out.contains(&format!("session   {method} on cell plc-modbus-f32")),
             "{out}"
         );
-        // How far to trust it, as the TUI shows it.
+        // What the plan promised, and how far to trust the result, as the TUI shows them.
+        if method != "tcp" {
+            assert!(out.contains("plan      "), "{method}: {out}");
+        }
         assert!(out.contains("trust     95%  "), "{method}: {out}");
         assert!(out.contains("(noise 0.050 mm)"), "{method}: {out}");
         if method == "tcp" {

@@ -6,9 +6,25 @@
 
 use super::calib_bridge;
 use super::error::SessionError;
+use super::event::Start;
 use super::result_view::ResultView;
 use super::setup::Setup;
 use super::state::SessionState;
+
+impl PlanPreview {
+    /// The promise in one line: `±0.098 mm origin, ±0.032° rotation (95%, σ 0.050 mm)`, each
+    /// figure along or about the worst base axis, at the cell's touch noise.
+    pub fn promise(&self) -> String {
+        let rotation = self
+            .rotation_95
+            .map(|r| format!(", ±{r:.3}° rotation"))
+            .unwrap_or_default();
+        format!(
+            "±{:.3} mm origin{rotation} (95%, σ {:.3} mm)",
+            self.origin_95, self.touch_noise
+        )
+    }
+}
 
 /// The figures a plan promises.
 #[derive(Debug, Clone, PartialEq)]
@@ -29,7 +45,12 @@ pub struct PlanPreview {
 /// (`tcp`, whose poses are not planned, or a role without nominal features), an error when the
 /// planned layout itself is degenerate (then the message says why).
 pub fn preview(setup: &Setup, method: &str) -> Result<Option<PlanPreview>, SessionError> {
-    let state = SessionState::new(setup.start(method, "")?)?;
+    preview_of(setup.start(method, "")?)
+}
+
+/// The preview of the plan of a session that starts with `start` (a journal's first event).
+pub fn preview_of(start: Start) -> Result<Option<PlanPreview>, SessionError> {
+    let state = SessionState::new(start)?;
     let Some(points) = state.planned_points_file() else {
         return Ok(None);
     };

@@ -3,6 +3,7 @@
 use std::fmt::Write;
 
 use super::event::SolveResult;
+use super::preview::preview_of;
 use super::result_view::ResultView;
 use super::state::SessionState;
 use super::trust::trust_lines;
@@ -27,6 +28,14 @@ pub fn report(state: &SessionState, result: Option<&SolveResult>) -> String {
         .enumerate()
         .map(|(r, role)| format!("{} {}/{}", role.name, state.count(r), role.min))
         .collect();
+    if let Ok(Some(plan)) = preview_of(start.clone()) {
+        let _ = writeln!(
+            out,
+            "plan      {} touches on the nominal features promised {}",
+            plan.touches,
+            plan.promise()
+        );
+    }
     let _ = writeln!(
         out,
         "touches   {} ({} events)",

@@ -8,21 +8,7 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Wrap};
 
 use super::panel;
-use crate::session::preview::PlanPreview;
 use crate::tui::model::Model;
-
-/// The promise in one line: `±0.098 mm origin, ±0.032° rotation (95%, σ 0.050 mm)`, each
-/// figure along or about the worst base axis, at the cell's touch noise.
-fn promise(p: &PlanPreview) -> String {
-    let rotation = p
-        .rotation_95
-        .map(|r| format!(", ±{r:.3}° rotation"))
-        .unwrap_or_default();
-    format!(
-        "±{:.3} mm origin{rotation} (95%, σ {:.3} mm)",
-        p.origin_95, p.touch_noise
-    )
-}
 
 /// What `method`'s plan promises, the changes that would help and why there is no promise.
 pub fn lines(model: &Model, method: &str) -> Vec<Line<'static>> {
@@ -34,7 +20,7 @@ pub fn lines(model: &Model, method: &str) -> Vec<Line<'static>> {
                     "{} touches on the cell's nominal features give",
                     p.touches
                 )),
-                Line::from(Span::styled(promise(p), Style::new().fg(Color::Cyan))),
+                Line::from(Span::styled(p.promise(), Style::new().fg(Color::Cyan))),
             ];
             for advice in &p.advice {
                 lines.push(Line::from(Span::styled(format!("→ {advice}"), dim)));
