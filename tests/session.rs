@@ -23,6 +23,15 @@ use teach_station::session::{
     Aim, Captured, Sample, Session, SessionError, SessionState, Setup, Target,
 };
 
+/// Every method that finds a frame (all but tcp).
+const FRAME_METHODS: [&str; 5] = [
+    "three-point",
+    "four-point",
+    "orthogonal-planes",
+    "circle-datum",
+    "best-fit",
+];
+
 fn setup(cell: &Cell) -> Setup {
     setup_of(cell, 1, STILL)
 }
@@ -512,13 +521,7 @@ fn the_plans_preview_promises_what_the_session_delivers() {
     let cell = cell();
     let setup = setup(&cell);
     let dir = tempfile::tempdir().unwrap();
-    for method in [
-        "three-point",
-        "four-point",
-        "orthogonal-planes",
-        "circle-datum",
-        "best-fit",
-    ] {
+    for method in FRAME_METHODS {
         let promised = preview(&setup, method)
             .unwrap()
             .unwrap_or_else(|| panic!("{method}: no preview"));
@@ -563,13 +566,7 @@ fn the_demo_checks_95_percent_bounds_hold_on_the_part() {
     let hidden = delta(&cell);
     let features = part_features(&cell);
     let noise = Normal::new(0.0, cell.file.touch.noise_mm).unwrap();
-    for method in [
-        "three-point",
-        "four-point",
-        "orthogonal-planes",
-        "circle-datum",
-        "best-fit",
-    ] {
+    for method in FRAME_METHODS {
         let state = SessionState::new(setup(&cell).start(method, "x").unwrap()).unwrap();
         let planned = state.planned_points_file().unwrap();
         let mut rng = rand::rngs::StdRng::seed_from_u64(7);
