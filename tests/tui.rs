@@ -275,6 +275,21 @@ fn vendor_numbers_are_not_broken_on_a_narrow_screen() {
     let values = numbers.split('│').find(|part| part.contains(", ")).unwrap();
     assert_eq!(values.trim().split(", ").count(), 6, "{text}");
     assert!(!text.contains("FANUC   X,Y,Z,W,P,R    1"), "{text}");
+    // ABB's position and quaternion, each whole on its own line.
+    let abb = text
+        .lines()
+        .position(|l| l.contains("ABB     [x,y,z],[q]"))
+        .unwrap();
+    let position = text.lines().nth(abb + 1).unwrap();
+    let quaternion = text.lines().nth(abb + 2).unwrap();
+    assert!(
+        position.contains("[1000.") && position.contains("],"),
+        "{text}"
+    );
+    assert!(
+        quaternion.contains("[0.99") && quaternion.contains(']'),
+        "{text}"
+    );
     // Where there is room, each vendor is one line.
     let wide = screen(&model, 160, 50);
     assert!(wide.contains("FANUC   X,Y,Z,W,P,R    1"), "{wide}");

@@ -95,7 +95,8 @@ fn panel(title: impl std::fmt::Display) -> Block<'static> {
 
 /// A pose in the first `count` vendor formats, indented, for a panel `width` columns wide
 /// (borders included): one line a vendor where it fits, else the vendor on one line and its
-/// numbers on the next, so that no line of numbers is broken.
+/// numbers on the next (ABB's position and quaternion on two when that is still too long), so
+/// that no line of numbers is broken.
 fn vendor_lines(pose: &nalgebra::Isometry3<f64>, width: u16, count: usize) -> Vec<Line<'static>> {
     let inner = usize::from(width.saturating_sub(2));
     let mut lines = Vec::new();
@@ -105,7 +106,15 @@ fn vendor_lines(pose: &nalgebra::Isometry3<f64>, width: u16, count: usize) -> Ve
             lines.push(Line::from(one));
         } else {
             lines.push(Line::from(format!("  {label}")));
-            lines.push(Line::from(format!("    {numbers}")));
+            let below = format!("    {numbers}");
+            // ABB's position and quaternion: two groups, each on a line when both do not fit.
+            match numbers.split_once("], [") {
+                Some((position, rotation)) if below.chars().count() > inner => {
+                    lines.push(Line::from(format!("    {position}],")));
+                    lines.push(Line::from(format!("    [{rotation}")));
+                }
+                _ => lines.push(Line::from(below)),
+            }
         }
     }
     lines
