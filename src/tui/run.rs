@@ -1,5 +1,5 @@
 //! The event loop: keys (from an input thread) and the feed's answers arrive on one channel,
-//! go through [`update`](super::update::update); effects go to the feed; the model is drawn.
+//! go through [`update`](super::update::update()); effects go to the feed; the model is drawn.
 //!
 //! Keys are read on a thread of their own: when the terminal goes away, crossterm's reader can
 //! spin inside `poll` without returning, and the loop must still see the hangup (SIGHUP) and
