@@ -6,7 +6,10 @@
 //! a Modbus TCP peer in this process; the peer holds back its answer to one chosen request, and
 //! the child is killed with SIGKILL while it waits: before anything is written, with the frame
 //! registers written, with the commit register written, and before the read-back; then at
-//! random moments. Bounded: each child lives for a few milliseconds.
+//! random moments. Bounded: each child lives for a few milliseconds. Short form (in `cargo
+//! test`): 16 random moments. Long form: `KILL_UPLOAD_RUNS=2000 cargo test --release --test
+//! kill_upload -- --nocapture` (`KILL_UPLOAD_SEED=N` for another sequence); it prints how often
+//! each outcome was seen.
 
 mod hardening_support;
 
@@ -118,6 +121,18 @@ fn kill_at(moment: Moment, seed: u64, dir: &Path) -> (Option<&'static str>, Hold
     }
     child.kill().unwrap();
     let _ = child.wait();
+    // A request the child sent before it died can still land: look once the peer has gone
+    // quiet (no request for 20 ms).
+    let quiet_since = Instant::now();
+    loop {
+        let before = controller.bank.lock().requests;
+        std::thread::sleep(Duration::from_millis(20));
+        if controller.bank.lock().requests == before
+            || quiet_since.elapsed() > Duration::from_secs(2)
+        {
+            break;
+        }
+    }
 
     // The controller holds one frame, whole; the journal allows exactly that.
     let holds = controller.holds(&old, &new);
@@ -178,13 +193,25 @@ fn killed_while_each_request_of_the_upload_waits() {
 
 #[test]
 fn killed_at_random_moments() {
+    let setting = |name: &str, default: u64| {
+        std::env::var(name)
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(default)
+    };
+    let runs = setting("KILL_UPLOAD_RUNS", 16);
     let dir = tempfile::tempdir().unwrap();
-    let mut rng = StdRng::seed_from_u64(8);
-    let mut seen = std::collections::BTreeSet::new();
-    for i in 0..16 {
-        let delay = Duration::from_micros(rng.random_range(0..4000));
+    let mut rng = StdRng::seed_from_u64(setting("KILL_UPLOAD_SEED", 8));
+    let mut seen = std::collections::BTreeMap::<String, usize>::new();
+    let began = Instant::now();
+    for i in 0..runs {
+        // An upload takes a few hundred µs here: most kills land inside it.
+        let delay = Duration::from_micros(rng.random_range(0..800));
         let (last, holds) = kill_at(Moment::After(delay), 100 + i, dir.path());
-        seen.insert(format!("{last:?} {holds:?}"));
+        *seen.entry(format!("{last:?} {holds:?}")).or_default() += 1;
     }
-    eprintln!("outcomes seen: {seen:?}");
+    eprintln!(
+        "{runs} kills in {:.1} s, outcomes (last journaled event, frame found): {seen:?}",
+        began.elapsed().as_secs_f64()
+    );
 }
