@@ -11,21 +11,6 @@ use super::result_view::ResultView;
 use super::setup::Setup;
 use super::state::SessionState;
 
-impl PlanPreview {
-    /// The promise in one line: `±0.098 mm origin, ±0.032° rotation (95%, σ 0.050 mm)`, each
-    /// figure along or about the worst base axis, at the cell's touch noise.
-    pub fn promise(&self) -> String {
-        let rotation = self
-            .rotation_95
-            .map(|r| format!(", ±{r:.3}° rotation"))
-            .unwrap_or_default();
-        format!(
-            "±{:.3} mm origin{rotation} (95%, σ {:.3} mm)",
-            self.origin_95, self.touch_noise
-        )
-    }
-}
-
 /// The figures a plan promises.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlanPreview {
@@ -39,6 +24,21 @@ pub struct PlanPreview {
     pub rotation_95: Option<f64>,
     /// The changes to the layout that help most, in the technician's words, best first.
     pub advice: Vec<String>,
+}
+
+impl PlanPreview {
+    /// The promise in one line: `±0.098 mm origin, ±0.032° rotation (95%, σ 0.050 mm)`, each
+    /// figure along or about the worst base axis, at the cell's touch noise.
+    pub fn promise(&self) -> String {
+        let rotation = self
+            .rotation_95
+            .map(|r| format!(", ±{r:.3}° rotation"))
+            .unwrap_or_default();
+        format!(
+            "±{:.3} mm origin{rotation} (95%, σ {:.3} mm)",
+            self.origin_95, self.touch_noise
+        )
+    }
 }
 
 /// The preview of `method` on the cell of `setup`; None where there is nothing to preview
