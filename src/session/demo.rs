@@ -137,29 +137,28 @@ pub fn hidden_check(
 ) -> Option<HiddenCheck> {
     let found = view.base_correction().ok()?;
     let frame = view.measured_frame().ok()?;
-    let compared: Vec<(f64, Option<f64>)> = features
+    let found_at: Vec<nalgebra::Point3<f64>> = features
         .iter()
-        .map(|p| {
-            let p = nalgebra::Point3::from(*p);
-            let at = found * p;
-            let bound = view
-                .uncertainty
-                .as_ref()
-                .map(|u| u.bound_95_at(&frame, &at));
-            ((at - hidden * p).norm(), bound)
-        })
+        .map(|p| found * nalgebra::Point3::from(*p))
         .collect();
-    let bounds: Option<Vec<f64>> = compared.iter().map(|c| c.1).collect();
+    let errors: Vec<f64> = found_at
+        .iter()
+        .zip(features)
+        .map(|(at, p)| (at - hidden * nalgebra::Point3::from(*p)).norm())
+        .collect();
+    let bounds: Option<Vec<f64>> = view.uncertainty.as_ref().map(|u| {
+        found_at
+            .iter()
+            .map(|at| u.bound_95_at(&frame, at))
+            .collect()
+    });
     Some(HiddenCheck {
-        on_part_mm: compared.iter().map(|c| c.0).fold(0.0, f64::max),
+        on_part_mm: errors.iter().copied().fold(0.0, f64::max),
         angle_deg: found.rotation.angle_to(&hidden.rotation).to_degrees(),
-        features: compared.len(),
-        outside_95: bounds.as_ref().map(|_| {
-            compared
-                .iter()
-                .filter(|(error, bound)| bound.is_some_and(|b| *error > b))
-                .count()
-        }),
+        features: features.len(),
+        outside_95: bounds
+            .as_ref()
+            .map(|b| errors.iter().zip(b).filter(|(e, b)| e > b).count()),
         largest_bound_mm: bounds.map(|b| b.into_iter().fold(0.0, f64::max)),
     })
 }
