@@ -78,3 +78,10 @@ pub enum SessionError {
     #[error("controller: {0}")]
     Link(String),
 }
+
+impl From<crate::drivers::DriverError> for SessionError {
+    /// A driver's failure, as the session reports it: the controller link failed.
+    fn from(err: crate::drivers::DriverError) -> Self {
+        SessionError::Link(err.to_string())
+    }
+}

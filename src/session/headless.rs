@@ -44,11 +44,10 @@ pub fn run_recording(
     journal: &Path,
     started: &str,
 ) -> Result<Outcome, SessionError> {
-    let link_error = |e: crate::drivers::DriverError| SessionError::Link(e.to_string());
     let setup = setup_of(cell, frame_number(cell), RECORDED);
     let mut session = Session::create(journal, setup.start(method, started)?)?;
     let arm = Arm::new(cell.robot.clone(), cell.flange_T_tcp);
-    let mut replay = ReplayLink::open(recording).map_err(link_error)?;
+    let mut replay = ReplayLink::open(recording)?;
     let mut touches = 0;
     while let Some(marker) = replay.touch_marker() {
         let role = session
@@ -63,7 +62,7 @@ pub fn run_recording(
                     marker.index + 1
                 ))
             })?;
-        let snapshot = replay.read_snapshot().map_err(link_error)?;
+        let snapshot = replay.read_snapshot()?;
         let sample = arm
             .sample(&snapshot)
             .map_err(|e| SessionError::Link(format!("{}: {e}", recording.display())))?;

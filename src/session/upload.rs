@@ -49,13 +49,12 @@ impl Session {
         link: &mut dyn ControllerLink,
     ) -> Result<UploadVerified, SessionError> {
         let (number, new) = self.upload_frame()?;
-        let link_error = |err: crate::drivers::DriverError| SessionError::Link(err.to_string());
         let old = link.read_user_frame(number).ok().map(|f| f.pose);
         let frame = UserFrame::new(new);
         self.record_started(number, old.as_ref(), &new)?;
-        link.write_user_frame(number, &frame).map_err(link_error)?;
+        link.write_user_frame(number, &frame)?;
         self.record_written(number, old.as_ref(), &new)?;
-        let back = link.read_user_frame(number).map_err(link_error)?;
+        let back = link.read_user_frame(number)?;
         self.record_read_back(&back.pose, &link.frame_tolerance(&frame))
     }
 
@@ -72,8 +71,7 @@ impl Session {
         let number = pending.written.frame_number;
         let new = crate::pose::isometry_from_rows(&pending.written.new, "the frame written")
             .map_err(|err| SessionError::Upload(err.to_string()))?;
-        let link_error = |err: crate::drivers::DriverError| SessionError::Link(err.to_string());
-        let back = link.read_user_frame(number).map_err(link_error)?;
+        let back = link.read_user_frame(number)?;
         let verified =
             self.record_read_back(&back.pose, &link.frame_tolerance(&UserFrame::new(new)))?;
         let holds = self

@@ -102,8 +102,7 @@ pub fn launch(launch: &Launch, now: SystemTime) -> Result<App, SessionError> {
         let pendant = SimPendant::new(sim, cell.robot.clone(), cell.flange_T_tcp);
         (link, Some(Box::new(pendant)), Some(hidden))
     } else {
-        let link =
-            connect(&cell, &launch.overrides).map_err(|e| SessionError::Link(e.to_string()))?;
+        let link = connect(&cell, &launch.overrides)?;
         (link, None, None)
     };
     let arm = Arm::new(cell.robot.clone(), cell.flange_T_tcp);
